@@ -1,0 +1,75 @@
+//! Argument checks shared by every public entry point: shapes and finiteness.
+
+use nalgebra::DMatrix;
+
+use crate::{Error, Result};
+
+/// Fails with [`Error::NonFinite`] at the first NaN or infinity of `m`.
+pub(crate) fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
+    for col in 0..m.ncols() {
+        for row in 0..m.nrows() {
+            if !m[(row, col)].is_finite() {
+                return Err(Error::NonFinite { what, row, col });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Fails with [`Error::Shape`] unless `m` is `rows x cols`.
+pub(crate) fn shape(what: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
+    if m.nrows() == rows && m.ncols() == cols {
+        Ok(())
+    } else {
+        Err(Error::Shape {
+            what,
+            expected: format!("{rows}x{cols}"),
+            rows: m.nrows(),
+            cols: m.ncols(),
+        })
+    }
+}
+
+/// Fails with [`Error::Shape`] unless `m` is square; returns its order.
+pub(crate) fn square(what: &'static str, m: &DMatrix<f64>) -> Result<usize> {
+    if m.is_square() {
+        Ok(m.nrows())
+    } else {
+        Err(Error::Shape {
+            what,
+            expected: "square".to_owned(),
+            rows: m.nrows(),
+            cols: m.ncols(),
+        })
+    }
+}
+
+/// Fails with [`Error::NotSymmetric`] when `m` departs from symmetry by more
+/// than a relative tolerance of `1e-10 * max|m|` (plus an absolute floor).
+pub(crate) fn symmetric(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
+    square(what, m)?;
+    let scale = m.amax().max(f64::MIN_POSITIVE);
+    let mut asymmetry = 0.0_f64;
+    for i in 0..m.nrows() {
+        for j in 0..i {
+            asymmetry = asymmetry.max((m[(i, j)] - m[(j, i)]).abs());
+        }
+    }
+    if asymmetry <= 1e-10 * scale {
+        Ok(())
+    } else {
+        Err(Error::NotSymmetric { what, asymmetry })
+    }
+}
+
+/// Fails with [`Error::InvalidArgument`] unless `ts` is a positive finite sampling time.
+pub(crate) fn sampling_time(ts: f64) -> Result<()> {
+    if ts.is_finite() && ts > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidArgument {
+            name: "ts",
+            reason: format!("sampling time must be positive and finite, got {ts}"),
+        })
+    }
+}

@@ -1,0 +1,130 @@
+//! The one error type of `lumped`.
+//!
+//! Every fallible operation returns [`Result`]; library code never panics on
+//! bad numbers. Variants carry the context a user needs to find the cause:
+//! which matrix, which shape, the residual, the iteration count.
+
+/// Result alias used throughout `lumped`.
+pub type Result<T, E = Error> = core::result::Result<T, E>;
+
+/// Everything that can go wrong in `lumped`.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{Error, StateSpace};
+/// use nalgebra::DMatrix;
+///
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, f64::NAN]);
+/// let b = DMatrix::zeros(2, 1);
+/// let c = DMatrix::zeros(1, 2);
+/// let d = DMatrix::zeros(1, 1);
+/// let err = StateSpace::new(a, b, c, d).unwrap_err();
+/// assert!(matches!(err, Error::NonFinite { what: "A", row: 1, col: 1 }));
+/// ```
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A matrix does not have the shape the operation needs.
+    #[error("{what}: expected {expected}, got {rows}x{cols}")]
+    Shape {
+        /// Which matrix (`"A"`, `"B"`, `"Q"`, ...).
+        what: &'static str,
+        /// The shape that was expected, in words (`"2x2"`, `"square"`, `"4 rows"`).
+        expected: String,
+        /// Rows of the matrix received.
+        rows: usize,
+        /// Columns of the matrix received.
+        cols: usize,
+    },
+    /// A matrix or scalar holds NaN or an infinity.
+    #[error("{what}: non-finite entry at ({row}, {col})")]
+    NonFinite {
+        /// Which matrix or argument.
+        what: &'static str,
+        /// Row of the first offending entry.
+        row: usize,
+        /// Column of the first offending entry.
+        col: usize,
+    },
+    /// A matrix that must be symmetric is not.
+    #[error("{what}: not symmetric (largest asymmetry {asymmetry:e})")]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// Largest `|X[i][j] - X[j][i]|` found.
+        asymmetry: f64,
+    },
+    /// A matrix that must be positive definite is not (for instance a mass matrix).
+    #[error("{what}: not positive definite")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+    },
+    /// A matrix that must be invertible is singular to working precision.
+    #[error("{what}: singular to working precision")]
+    Singular {
+        /// Which matrix (`"M"`, `"R + B'XB"`, `"I - A"`, ...).
+        what: &'static str,
+    },
+    /// A physical parameter is out of its admissible range.
+    #[error("parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Parameter name as declared.
+        name: String,
+        /// The value received.
+        value: f64,
+        /// What is wrong with it (`"must be positive"`, `"must be finite"`).
+        reason: &'static str,
+    },
+    /// An argument other than a matrix is out of range (a sampling time, an index, a band).
+    #[error("argument `{name}`: {reason}")]
+    InvalidArgument {
+        /// Argument name.
+        name: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The pair (A, B) is not controllable (or not stabilizable) where the operation needs it.
+    #[error("uncontrollable: {reason}")]
+    Uncontrollable {
+        /// Which mode or eigenvalue cannot be reached.
+        reason: String,
+    },
+    /// The Riccati equation has no stabilizing solution.
+    #[error("no stabilizing solution of the Riccati equation: {reason}")]
+    NoStabilizingSolution {
+        /// Why (eigenvalues on the unit circle, breakdown, unstable closed loop).
+        reason: String,
+    },
+    /// An iteration did not reach its tolerance.
+    #[error("{algorithm}: no convergence after {iterations} iterations (residual {residual:e})")]
+    NoConvergence {
+        /// Which algorithm.
+        algorithm: &'static str,
+        /// Iterations performed.
+        iterations: usize,
+        /// Residual reached when it stopped.
+        residual: f64,
+    },
+    /// An output or realization would need a derivative of an input (not proper).
+    #[error("not proper: {reason}")]
+    NotProper {
+        /// Which output and why.
+        reason: String,
+    },
+    /// A request that is well formed but outside what the algorithm supports.
+    #[error("unsupported: {reason}")]
+    Unsupported {
+        /// What is not supported, and what is.
+        reason: String,
+    },
+    /// A name (coordinate, input, output) that the model does not have.
+    #[error("unknown {kind} `{name}`")]
+    UnknownName {
+        /// `"coordinate"`, `"input"`, `"output"`.
+        kind: &'static str,
+        /// The name asked for.
+        name: String,
+    },
+}

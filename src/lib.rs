@@ -1,0 +1,29 @@
+//! # lumped
+//!
+//! Lumped-parameter mechanical models compiled to matrices at compile time,
+//! with modal analysis, discrete models and optimal digital controllers.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub use lumped_macros::model;
+pub use lumped_model::*;
+pub use nalgebra;
+
+/// Items used by the code that `model!` generates. Not part of the public API.
+#[doc(hidden)]
+pub mod __private {
+    pub use lumped_model;
+    pub use nalgebra;
+}
+
+/// The user guide: each page is also doc-tested.
+pub mod guide {
+    #[doc = include_str!("../docs/dsl.md")]
+    pub mod dsl {}
+    #[doc = include_str!("../docs/theory.md")]
+    pub mod theory {}
+    #[doc = include_str!("../docs/validation.md")]
+    pub mod validation {}
+    #[doc = include_str!("../docs/performance.md")]
+    pub mod performance {}
+}
