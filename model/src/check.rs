@@ -6,14 +6,15 @@ use crate::{Error, Result};
 
 /// Fails with [`Error::NonFinite`] at the first NaN or infinity of `m`.
 pub(crate) fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
-    for col in 0..m.ncols() {
-        for row in 0..m.nrows() {
-            if !m[(row, col)].is_finite() {
-                return Err(Error::NonFinite { what, row, col });
-            }
-        }
+    // One pass over the column-major storage; the position is only worked out on failure.
+    match m.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite {
+            what,
+            row: index % m.nrows().max(1),
+            col: index / m.nrows().max(1),
+        }),
     }
-    Ok(())
 }
 
 /// Fails with [`Error::Shape`] unless `m` is `rows x cols`.

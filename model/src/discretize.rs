@@ -1,10 +1,179 @@
-//! Continuous-to-discrete conversion (in progress).
+//! Continuous-to-discrete conversion: zero-order hold and Tustin (the
+//! formulas are on [`Discretization`]).
+//!
+//! Other tools may return a Tustin realization whose `Bd` and `Cd` split the
+//! factor `ts` differently (a `sqrt(ts)`-balanced split, for instance); the
+//! one here is scipy's generalized bilinear transform with α = 1/2.
 
-/// How a continuous system is sampled.
+use nalgebra::DMatrix;
+use nalgebra::linalg::balancing;
+
+use crate::expm::expm;
+use crate::linalg::{all_finite, balance, norm1, solve};
+use crate::{Error, Result, StateSpace, check};
+
+/// How a continuous system is sampled by [`StateSpace::discretize`].
+///
+/// ```text
+/// Zoh:     exp([[A, B], [0, 0]] ts) = [[Ad, Bd], [0, I]],   Cd = C, Dd = D
+/// Tustin:  W = (I - A ts/2)^-1,  Ad = W (I + A ts/2),  Bd = W B ts,
+///          Cd = C W,  Dd = D + C W B ts/2
+/// ```
+///
+/// The Tustin realization is that of scipy's `cont2discrete(...,
+/// method="bilinear")` and python-control; any realization with the
+/// transfer matrix `Hd(z) = H(2/ts (z-1)/(z+1))` is equivalent.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{Discretization, StateSpace};
+/// use nalgebra::DMatrix;
+///
+/// // x' = -x + u at ts = 0.1: the hold gives e^-0.1, the bilinear
+/// // transform its (1,1) Padé approximant (1 - 0.05) / (1 + 0.05).
+/// let sys = StateSpace::new(
+///     DMatrix::from_element(1, 1, -1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let zoh = sys.discretize(0.1, Discretization::Zoh)?;
+/// let tustin = sys.discretize(0.1, Discretization::Tustin)?;
+/// assert!((zoh.a[(0, 0)] - (-0.1f64).exp()).abs() < 1e-15);
+/// assert!((tustin.a[(0, 0)] - 0.95 / 1.05).abs() < 1e-15);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Discretization {
-    /// Zero-order hold on the inputs.
+    /// Zero-order hold on the inputs: exact for inputs constant between samples.
     Zoh,
-    /// Bilinear (Tustin) transform.
+    /// Bilinear (Tustin) transform `s = 2/ts (z-1)/(z+1)`.
     Tustin,
+}
+
+impl StateSpace {
+    /// The discrete system obtained by sampling this continuous one every
+    /// `ts` seconds with `method`.
+    ///
+    /// [`Discretization::Zoh`] takes `Ad, Bd` from the exponential of the
+    /// block matrix `[[A, B], [0, 0]] ts` (one [`expm`](crate::expm) call, so
+    /// `Bd = ∫₀^ts e^(Aτ) dτ B` is accurate even when `A` is singular and
+    /// when `‖A ts‖` is small, as at 2 kHz); `C` and `D` are unchanged.
+    /// Before the exponential, `B` is scaled by a power of two so that its
+    /// norm is close to that of `A` (exact in floating point, undone on
+    /// `Bd`), which avoids needless squarings when `‖B‖ ≫ ‖A‖`.
+    /// [`Discretization::Tustin`] uses the realization given on
+    /// [`Discretization`]; its solves run on the system balanced by an exact
+    /// power-of-two diagonal similarity, which keeps small entries of badly
+    /// scaled plants accurate.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`] with `name: "ts"` unless `ts` is positive
+    /// and finite, or with `name: "self"` if the system is already discrete;
+    /// [`Error::Singular`] with `what: "I - A ts/2"` (Tustin) when `A` has an
+    /// eigenvalue at `2/ts` (reciprocal condition number of `I - A ts/2` below
+    /// `n eps`); [`Error::Unsupported`] if the exponential
+    /// overflows; the shape and finiteness errors of [`StateSpace::new`] if
+    /// the public fields were edited into an invalid system.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Discretization, StateSpace};
+    /// use nalgebra::DMatrix;
+    ///
+    /// // Double integrator x'' = u sampled with a zero-order hold:
+    /// // Ad = [[1, T], [0, 1]], Bd = [T²/2, T].
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    ///     DMatrix::zeros(1, 1),
+    /// )?;
+    /// let t = 0.0005;
+    /// let dsys = sys.discretize(t, Discretization::Zoh)?;
+    /// assert_eq!(dsys.ts, Some(t));
+    /// assert!((dsys.a[(0, 1)] - t).abs() < 1e-19);
+    /// assert!((dsys.b[(0, 0)] - t * t / 2.0).abs() < 1e-22);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn discretize(&self, ts: f64, method: Discretization) -> Result<StateSpace> {
+        check::sampling_time(ts)?;
+        if let Some(existing) = self.ts {
+            return Err(Error::InvalidArgument {
+                name: "self",
+                reason: format!("the system is already discrete (ts = {existing})"),
+            });
+        }
+        self.checked()?;
+        let (ad, bd, cd, dd) = match method {
+            Discretization::Zoh => {
+                let (ad, bd) = zoh(&self.a, &self.b, ts)?;
+                (ad, bd, self.c.clone(), self.d.clone())
+            }
+            Discretization::Tustin => tustin(self, ts)?,
+        };
+        StateSpace::new_discrete(ad, bd, cd, dd, ts)
+    }
+}
+
+/// `(Ad, Bd)` of the zero-order hold from one block exponential.
+fn zoh(a: &DMatrix<f64>, b: &DMatrix<f64>, ts: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let beta = balancing_power_of_two(norm1(a), norm1(b));
+    let mut block = DMatrix::<f64>::zeros(n + m, n + m);
+    block.view_mut((0, 0), (n, n)).copy_from(&(a * ts));
+    block.view_mut((0, n), (n, m)).copy_from(&(b * (ts * beta)));
+    if !all_finite(&block) {
+        return Err(Error::Unsupported {
+            reason: format!("A ts or B ts overflows f64 (ts = {ts})"),
+        });
+    }
+    let e = expm(&block)?;
+    let ad = e.view((0, 0), (n, n)).into_owned();
+    let bd = e.view((0, n), (n, m)).into_owned() / beta;
+    Ok((ad, bd))
+}
+
+/// A power of two `β` with `‖β B‖ ≈ ‖A‖`; 1 when either norm vanishes.
+fn balancing_power_of_two(norm_a: f64, norm_b: f64) -> f64 {
+    if norm_a > 0.0 && norm_b > 0.0 {
+        // Clamped so that β and 1/β stay far from overflow.
+        let exponent = (norm_a / norm_b).log2().round().clamp(-500.0, 500.0);
+        2f64.powi(exponent as i32)
+    } else {
+        1.0
+    }
+}
+
+/// The discrete `(Ad, Bd, Cd, Dd)` of the bilinear transform.
+type Quadruple = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
+
+/// The bilinear transform in the realization given on [`Discretization`].
+///
+/// The solves run on the balanced system `(S^-1 A S, S^-1 B, C S)`, `S` a
+/// diagonal of powers of two (exact), and the result is scaled back; the
+/// transform commutes with that similarity, and the balanced `I - A ts/2`
+/// keeps small entries of badly scaled plants accurate.
+fn tustin(sys: &StateSpace, ts: f64) -> Result<Quadruple> {
+    let n = sys.n_states();
+    let (mut a, mut b, mut c) = (sys.a.clone(), sys.b.clone(), sys.c.clone());
+    let scaling = balance(&mut a, &mut b, &mut c);
+    let id = DMatrix::<f64>::identity(n, n);
+    let half = &a * (ts / 2.0);
+    let i_minus = &id - &half;
+    let mut ad = solve("I - A ts/2", &i_minus, &(&id + &half))?;
+    let mut bd = solve("I - A ts/2", &i_minus, &(&b * ts))?;
+    // C W = (W' C')'.
+    let mut cd = solve("I - A ts/2", &i_minus.transpose(), &c.transpose())?.transpose();
+    let dd = &sys.d + &c * &bd * 0.5;
+    balancing::unbalance(&mut ad, &scaling);
+    for (i, s) in scaling.iter().enumerate() {
+        bd.row_mut(i).scale_mut(*s);
+        cd.column_mut(i).unscale_mut(*s);
+    }
+    Ok((ad, bd, cd, dd))
 }

@@ -1,1 +1,590 @@
-//! (in progress)
+//! Fixed-size second-order models and state-space realizations, computable
+//! in `const` context.
+//!
+//! `lumped::model!` builds a [`FixedSecondOrder`] from its symbolic matrices
+//! and derives both realizations from it with the `const fn`s here, so a
+//! model's state-space matrices can be `const` items. `M^-1` is applied by
+//! Gaussian elimination with partial pivoting written with `while` loops
+//! (usable in `const fn`); a diagonal `M` is recognized and each row is
+//! simply divided by its mass.
+
+use nalgebra::{ArrayStorage, DMatrix, SMatrix};
+
+use crate::StateSpace;
+
+/// A continuous-time system `x' = A x + B u, y = C x + D u` with sizes known
+/// at compile time: `N` states, `M` inputs, `P` outputs.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::FixedStateSpace;
+/// use nalgebra::SMatrix;
+///
+/// // x' = -x + u, y = 2 x
+/// const SYS: FixedStateSpace<1, 1, 1> = FixedStateSpace {
+///     a: SMatrix::<f64, 1, 1>::new(-1.0),
+///     b: SMatrix::<f64, 1, 1>::new(1.0),
+///     c: SMatrix::<f64, 1, 1>::new(2.0),
+///     d: SMatrix::<f64, 1, 1>::new(0.0),
+/// };
+/// let dynamic = SYS.to_dynamic();
+/// assert_eq!(dynamic.n_states(), 1);
+/// assert!(dynamic.ts.is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedStateSpace<const N: usize, const M: usize, const P: usize> {
+    /// State matrix, `N x N`.
+    pub a: SMatrix<f64, N, N>,
+    /// Input matrix, `N x M`.
+    pub b: SMatrix<f64, N, M>,
+    /// Output matrix, `P x N`.
+    pub c: SMatrix<f64, P, N>,
+    /// Feedthrough matrix, `P x M`.
+    pub d: SMatrix<f64, P, M>,
+}
+
+fn dynamic<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice())
+}
+
+impl<const N: usize, const M: usize, const P: usize> FixedStateSpace<N, M, P> {
+    /// The same system as a dynamically sized, continuous-time [`StateSpace`].
+    ///
+    /// No check is repeated: the matrices are copied as they are (a system
+    /// built from a model with NaN parameters carries the NaNs along; use
+    /// [`StateSpace::new`] on the parts to have them checked).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::FixedStateSpace;
+    /// use nalgebra::SMatrix;
+    ///
+    /// let sys = FixedStateSpace::<2, 1, 1> {
+    ///     a: SMatrix::<f64, 2, 2>::new(0.0, 1.0, -4.0, -0.4),
+    ///     b: SMatrix::<f64, 2, 1>::new(0.0, 1.0),
+    ///     c: SMatrix::<f64, 1, 2>::new(1.0, 0.0),
+    ///     d: SMatrix::<f64, 1, 1>::zeros(),
+    /// };
+    /// let dynamic = sys.to_dynamic();
+    /// assert_eq!(dynamic.a[(1, 0)], -4.0);
+    /// assert_eq!((dynamic.n_states(), dynamic.n_inputs(), dynamic.n_outputs()), (2, 1, 1));
+    /// ```
+    pub fn to_dynamic(&self) -> StateSpace {
+        StateSpace {
+            a: dynamic(&self.a),
+            b: dynamic(&self.b),
+            c: dynamic(&self.c),
+            d: dynamic(&self.d),
+            ts: None,
+        }
+    }
+}
+
+/// A second-order model `M q'' + C q' + K q = -Kw w - Cw w' + Fu u` with
+/// outputs `y = Cq q + Cv q' + Ca q'' + Dw w + Dwd w' + Du u`, all sizes known
+/// at compile time: `N` coordinates, `NW` displacement inputs, `NU` force
+/// inputs, `P` outputs.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{FixedSecondOrder, FixedStateSpace};
+/// use nalgebra::{ArrayStorage, SMatrix};
+///
+/// // no force inputs: a 1x0 matrix, built in const context from its (empty) storage
+/// const NONE: SMatrix<f64, 1, 0> = SMatrix::from_array_storage(ArrayStorage([]));
+///
+/// // m x'' + k x = k w  (a mass on a spring to a moving base), y = x
+/// const MODEL: FixedSecondOrder<1, 1, 0, 1> = FixedSecondOrder {
+///     m: SMatrix::<f64, 1, 1>::new(2.0),
+///     c: SMatrix::<f64, 1, 1>::new(0.0),
+///     k: SMatrix::<f64, 1, 1>::new(8.0),
+///     kw: SMatrix::<f64, 1, 1>::new(-8.0),
+///     cw: SMatrix::<f64, 1, 1>::new(0.0),
+///     fu: NONE,
+///     out_q: SMatrix::<f64, 1, 1>::new(1.0),
+///     out_v: SMatrix::<f64, 1, 1>::new(0.0),
+///     out_a: SMatrix::<f64, 1, 1>::new(0.0),
+///     out_w: SMatrix::<f64, 1, 1>::new(0.0),
+///     out_wd: SMatrix::<f64, 1, 1>::new(0.0),
+///     out_u: NONE,
+/// };
+/// const SYS: Option<FixedStateSpace<2, 2, 1>> = MODEL.physical::<2, 2>();
+/// let sys = SYS.ok_or(lumped_model::Error::Singular { what: "M" })?;
+/// assert_eq!(sys.a[(1, 0)], -4.0); // -k / m
+/// assert_eq!(sys.b[(1, 0)], 4.0); // -kw / m
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedSecondOrder<const N: usize, const NW: usize, const NU: usize, const P: usize> {
+    /// Mass matrix `M`.
+    pub m: SMatrix<f64, N, N>,
+    /// Damping matrix `C`.
+    pub c: SMatrix<f64, N, N>,
+    /// Stiffness matrix `K`.
+    pub k: SMatrix<f64, N, N>,
+    /// Stiffness coupling to displacement inputs `Kw`.
+    pub kw: SMatrix<f64, N, NW>,
+    /// Damping coupling to displacement inputs `Cw`.
+    pub cw: SMatrix<f64, N, NW>,
+    /// Force input distribution `Fu`.
+    pub fu: SMatrix<f64, N, NU>,
+    /// Output coefficients of `q`.
+    pub out_q: SMatrix<f64, P, N>,
+    /// Output coefficients of `q'`.
+    pub out_v: SMatrix<f64, P, N>,
+    /// Output coefficients of `q''`.
+    pub out_a: SMatrix<f64, P, N>,
+    /// Output coefficients of `w`.
+    pub out_w: SMatrix<f64, P, NW>,
+    /// Output coefficients of `w'`.
+    pub out_wd: SMatrix<f64, P, NW>,
+    /// Output coefficients of `u`.
+    pub out_u: SMatrix<f64, P, NU>,
+}
+
+/// Column-major `R x C` array, as nalgebra's `ArrayStorage` holds it.
+type Cols<const R: usize, const C: usize> = [[f64; R]; C];
+
+const fn mat<const R: usize, const C: usize>(a: Cols<R, C>) -> SMatrix<f64, R, C> {
+    SMatrix::from_array_storage(ArrayStorage(a))
+}
+
+/// `M^-1 B`: division by the diagonal for a diagonal `M`, Gaussian
+/// elimination with partial pivoting otherwise; `None` when a pivot is zero
+/// or not finite.
+const fn solve<const N: usize, const K: usize>(
+    m: &Cols<N, N>,
+    b: &Cols<N, K>,
+) -> Option<Cols<N, K>> {
+    if is_diagonal(m) {
+        return solve_diagonal(m, b);
+    }
+    let mut a = *m;
+    let mut x = *b;
+    let mut col = 0;
+    while col < N {
+        let mut best = col;
+        let mut row = col + 1;
+        while row < N {
+            if a[col][row].abs() > a[col][best].abs() {
+                best = row;
+            }
+            row += 1;
+        }
+        let pivot = a[col][best];
+        if !pivot.is_finite() || pivot.abs() <= 0.0 {
+            return None;
+        }
+        if best != col {
+            let mut j = 0;
+            while j < N {
+                let t = a[j][col];
+                a[j][col] = a[j][best];
+                a[j][best] = t;
+                j += 1;
+            }
+            j = 0;
+            while j < K {
+                let t = x[j][col];
+                x[j][col] = x[j][best];
+                x[j][best] = t;
+                j += 1;
+            }
+        }
+        let mut r = col + 1;
+        while r < N {
+            let f = a[col][r] / pivot;
+            if f.abs() > 0.0 {
+                let mut j = col;
+                while j < N {
+                    a[j][r] -= f * a[j][col];
+                    j += 1;
+                }
+                j = 0;
+                while j < K {
+                    x[j][r] -= f * x[j][col];
+                    j += 1;
+                }
+            }
+            r += 1;
+        }
+        col += 1;
+    }
+    // back substitution
+    let mut j = 0;
+    while j < K {
+        let mut i = N;
+        while i > 0 {
+            i -= 1;
+            let mut s = x[j][i];
+            let mut c = i + 1;
+            while c < N {
+                s -= a[c][i] * x[j][c];
+                c += 1;
+            }
+            x[j][i] = s / a[i][i];
+        }
+        j += 1;
+    }
+    Some(x)
+}
+
+const fn is_diagonal<const N: usize>(m: &Cols<N, N>) -> bool {
+    let mut c = 0;
+    while c < N {
+        let mut r = 0;
+        while r < N {
+            if r != c && m[c][r].abs() > 0.0 {
+                return false;
+            }
+            r += 1;
+        }
+        c += 1;
+    }
+    true
+}
+
+/// `M^-1 B` for a diagonal `M`: each row divided by its mass.
+const fn solve_diagonal<const N: usize, const K: usize>(
+    m: &Cols<N, N>,
+    b: &Cols<N, K>,
+) -> Option<Cols<N, K>> {
+    let mut x = *b;
+    let mut i = 0;
+    while i < N {
+        let d = m[i][i];
+        if !d.is_finite() || d.abs() <= 0.0 {
+            return None;
+        }
+        let mut j = 0;
+        while j < K {
+            x[j][i] = b[j][i] / d;
+            j += 1;
+        }
+        i += 1;
+    }
+    Some(x)
+}
+
+/// `A B` for column-major arrays.
+const fn mul<const R: usize, const I: usize, const C: usize>(
+    a: &Cols<R, I>,
+    b: &Cols<I, C>,
+) -> Cols<R, C> {
+    let mut out = [[0.0; R]; C];
+    let mut c = 0;
+    while c < C {
+        let mut k = 0;
+        while k < I {
+            let f = b[c][k];
+            let mut r = 0;
+            while r < R {
+                out[c][r] += a[k][r] * f;
+                r += 1;
+            }
+            k += 1;
+        }
+        c += 1;
+    }
+    out
+}
+
+/// The products of `M^-1` a realization needs.
+struct Solved<const N: usize, const NW: usize, const NU: usize> {
+    k: Cols<N, N>,
+    c: Cols<N, N>,
+    kw: Cols<N, NW>,
+    cw: Cols<N, NW>,
+    fu: Cols<N, NU>,
+}
+
+/// The state matrix `[0 I; -M^-1 K  -M^-1 C]`.
+const fn state_matrix<const N: usize, const S: usize>(
+    mk: &Cols<N, N>,
+    mc: &Cols<N, N>,
+) -> Cols<S, S> {
+    let mut a = [[0.0; S]; S];
+    let mut j = 0;
+    while j < N {
+        a[N + j][j] = 1.0;
+        let mut i = 0;
+        while i < N {
+            a[j][N + i] = -mk[j][i];
+            a[N + j][N + i] = -mc[j][i];
+            i += 1;
+        }
+        j += 1;
+    }
+    a
+}
+
+impl<const N: usize, const NW: usize, const NU: usize, const P: usize>
+    FixedSecondOrder<N, NW, NU, P>
+{
+    const fn solved(&self) -> Option<Solved<N, NW, NU>> {
+        let m = &self.m.data.0;
+        let (Some(k), Some(c), Some(kw), Some(cw), Some(fu)) = (
+            solve(m, &self.k.data.0),
+            solve(m, &self.c.data.0),
+            solve(m, &self.kw.data.0),
+            solve(m, &self.cw.data.0),
+            solve(m, &self.fu.data.0),
+        ) else {
+            return None;
+        };
+        Some(Solved { k, c, kw, cw, fu })
+    }
+
+    /// The realization with physical states `x = [q; q']` and inputs `[w; w'; u]`:
+    ///
+    /// ```text
+    /// A = [0 I; -M^-1 K  -M^-1 C],   B = [0 0 0; -M^-1 Kw  -M^-1 Cw  M^-1 Fu],
+    /// C = [Cq - Ca M^-1 K   Cv - Ca M^-1 C],
+    /// D = [Dw - Ca M^-1 Kw   Dwd - Ca M^-1 Cw   Du + Ca M^-1 Fu]
+    /// ```
+    ///
+    /// `S` must be `2 N` and `MI` must be `2 NW + NU`.
+    ///
+    /// # Errors
+    ///
+    /// `None` when `M` is singular or `S`, `MI` are not the sizes above.
+    ///
+    /// # Examples
+    ///
+    /// See [`FixedSecondOrder`].
+    pub const fn physical<const S: usize, const MI: usize>(
+        &self,
+    ) -> Option<FixedStateSpace<S, MI, P>> {
+        if S != 2 * N || MI != 2 * NW + NU {
+            return None;
+        }
+        let Some(s) = self.solved() else { return None };
+        let a = state_matrix::<N, S>(&s.k, &s.c);
+        let mut b = [[0.0; S]; MI];
+        let mut i = 0;
+        while i < N {
+            let mut j = 0;
+            while j < NW {
+                b[j][N + i] = -s.kw[j][i];
+                b[NW + j][N + i] = -s.cw[j][i];
+                j += 1;
+            }
+            j = 0;
+            while j < NU {
+                b[2 * NW + j][N + i] = s.fu[j][i];
+                j += 1;
+            }
+            i += 1;
+        }
+        let ca = &self.out_a.data.0;
+        let (ak, ac) = (mul(ca, &s.k), mul(ca, &s.c));
+        let (akw, acw, afu) = (mul(ca, &s.kw), mul(ca, &s.cw), mul(ca, &s.fu));
+        let mut c = [[0.0; P]; S];
+        let mut d = [[0.0; P]; MI];
+        let mut r = 0;
+        while r < P {
+            let mut j = 0;
+            while j < N {
+                c[j][r] = self.out_q.data.0[j][r] - ak[j][r];
+                c[N + j][r] = self.out_v.data.0[j][r] - ac[j][r];
+                j += 1;
+            }
+            j = 0;
+            while j < NW {
+                d[j][r] = self.out_w.data.0[j][r] - akw[j][r];
+                d[NW + j][r] = self.out_wd.data.0[j][r] - acw[j][r];
+                j += 1;
+            }
+            j = 0;
+            while j < NU {
+                d[2 * NW + j][r] = self.out_u.data.0[j][r] + afu[j][r];
+                j += 1;
+            }
+            r += 1;
+        }
+        Some(FixedStateSpace {
+            a: mat(a),
+            b: mat(b),
+            c: mat(c),
+            d: mat(d),
+        })
+    }
+
+    /// The realization with states `x = [q; v]`, `v = q' + M^-1 Cw w`, and
+    /// inputs `[w; u]`, proper under damper-coupled base motion:
+    ///
+    /// ```text
+    /// A  = [0 I; -M^-1 K  -M^-1 C],
+    /// Bw = [-M^-1 Cw; M^-1 (C M^-1 Cw - Kw)],   Bu = [0; M^-1 Fu],
+    /// C  = [Cq - Ca M^-1 K   Cv - Ca M^-1 C],
+    /// Dw = Dw - Cv M^-1 Cw + Ca M^-1 (C M^-1 Cw - Kw),   Du = Du + Ca M^-1 Fu
+    /// ```
+    ///
+    /// Only the outputs listed in `rows` are kept: an output whose
+    /// coefficient of `w'`, `Dwd - Ca M^-1 Cw`, is not zero would need the
+    /// rate of the base motion and has no place in this realization. `S` must
+    /// be `2 N` and `MI` must be `NW + NU`.
+    ///
+    /// # Errors
+    ///
+    /// `None` when `M` is singular, a row is out of range or needs `w'`, or
+    /// `S`, `MI` are not the sizes above.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::FixedSecondOrder;
+    /// use nalgebra::SMatrix;
+    ///
+    /// // m x'' + c (x' - w') = 0, outputs x and x''
+    /// let model = FixedSecondOrder::<1, 1, 0, 2> {
+    ///     m: SMatrix::<f64, 1, 1>::new(1.0),
+    ///     c: SMatrix::<f64, 1, 1>::new(2.0),
+    ///     k: SMatrix::<f64, 1, 1>::new(0.0),
+    ///     kw: SMatrix::<f64, 1, 1>::new(0.0),
+    ///     cw: SMatrix::<f64, 1, 1>::new(-2.0),
+    ///     fu: SMatrix::<f64, 1, 0>::zeros(),
+    ///     out_q: SMatrix::<f64, 2, 1>::new(1.0, 0.0),
+    ///     out_v: SMatrix::<f64, 2, 1>::zeros(),
+    ///     out_a: SMatrix::<f64, 2, 1>::new(0.0, 1.0),
+    ///     out_w: SMatrix::<f64, 2, 1>::zeros(),
+    ///     out_wd: SMatrix::<f64, 2, 1>::zeros(),
+    ///     out_u: SMatrix::<f64, 2, 0>::zeros(),
+    /// };
+    /// let sys = model.proper::<2, 1, 1>([0]).ok_or(lumped_model::Error::Singular { what: "M" })?;
+    /// assert_eq!(sys.b[(0, 0)], 2.0); // -M^-1 Cw
+    /// assert_eq!(sys.b[(1, 0)], -4.0); // M^-1 C M^-1 Cw
+    /// // x'' = -2 x' + 2 w' needs w': not proper
+    /// assert!(model.proper::<2, 1, 1>([1]).is_none());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub const fn proper<const S: usize, const MI: usize, const PP: usize>(
+        &self,
+        rows: [usize; PP],
+    ) -> Option<FixedStateSpace<S, MI, PP>> {
+        if S != 2 * N || MI != NW + NU {
+            return None;
+        }
+        let Some(s) = self.solved() else { return None };
+        let a = state_matrix::<N, S>(&s.k, &s.c);
+        // M^-1 (C M^-1 Cw - Kw)
+        let mut lower_w = mul(&s.c, &s.cw);
+        let mut b = [[0.0; S]; MI];
+        let mut i = 0;
+        while i < N {
+            let mut j = 0;
+            while j < NW {
+                lower_w[j][i] -= s.kw[j][i];
+                b[j][i] = -s.cw[j][i];
+                b[j][N + i] = lower_w[j][i];
+                j += 1;
+            }
+            j = 0;
+            while j < NU {
+                b[NW + j][N + i] = s.fu[j][i];
+                j += 1;
+            }
+            i += 1;
+        }
+        let ca = &self.out_a.data.0;
+        let (ak, ac, afu) = (mul(ca, &s.k), mul(ca, &s.c), mul(ca, &s.fu));
+        let (acw, alw, vcw) = (
+            mul(ca, &s.cw),
+            mul(ca, &lower_w),
+            mul(&self.out_v.data.0, &s.cw),
+        );
+        let mut c = [[0.0; PP]; S];
+        let mut d = [[0.0; PP]; MI];
+        let mut k = 0;
+        while k < PP {
+            let r = rows[k];
+            if r >= P {
+                return None;
+            }
+            let mut j = 0;
+            while j < N {
+                c[j][k] = self.out_q.data.0[j][r] - ak[j][r];
+                c[N + j][k] = self.out_v.data.0[j][r] - ac[j][r];
+                j += 1;
+            }
+            j = 0;
+            while j < NW {
+                if (self.out_wd.data.0[j][r] - acw[j][r]).abs() > 0.0 {
+                    return None;
+                }
+                d[j][k] = self.out_w.data.0[j][r] - vcw[j][r] + alw[j][r];
+                j += 1;
+            }
+            j = 0;
+            while j < NU {
+                d[NW + j][k] = self.out_u.data.0[j][r] + afu[j][r];
+                j += 1;
+            }
+            k += 1;
+        }
+        Some(FixedStateSpace {
+            a: mat(a),
+            b: mat(b),
+            c: mat(c),
+            d: mat(d),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn solve_matches_nalgebra_lu() {
+        let m = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
+        let b = [[1.0, 2.0, 3.0], [-1.0, 0.0, 4.0]];
+        let x = solve(&m, &b).map(mat);
+        let expected = mat(m).lu().solve(&mat(b));
+        assert!(x.is_some() && expected.is_some());
+        if let (Some(x), Some(e)) = (x, expected) {
+            assert_relative_eq!(x, e, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn diagonal_mass_divides() {
+        let m = [[2.0, 0.0], [0.0, 4.0]];
+        assert_eq!(solve(&m, &[[1.0, 1.0]]), Some([[0.5, 0.25]]));
+        assert!(solve(&[[2.0, 0.0], [0.0, 0.0]], &[[1.0, 1.0]]).is_none());
+    }
+
+    #[test]
+    fn solve_pivots_and_detects_singularity() {
+        // zero leading entry needs a row swap
+        let m = [[0.0, 1.0], [1.0, 0.0]];
+        let x = solve(&m, &[[2.0, 3.0]]);
+        assert_eq!(x, Some([[3.0, 2.0]]));
+        assert!(solve(&[[1.0, 2.0], [2.0, 4.0]], &[[1.0, 1.0]]).is_none());
+    }
+
+    #[test]
+    fn wrong_sizes_give_none() {
+        let model = FixedSecondOrder::<1, 0, 0, 0> {
+            m: SMatrix::<f64, 1, 1>::new(1.0),
+            c: SMatrix::<f64, 1, 1>::new(0.0),
+            k: SMatrix::<f64, 1, 1>::new(1.0),
+            kw: SMatrix::<f64, 1, 0>::zeros(),
+            cw: SMatrix::<f64, 1, 0>::zeros(),
+            fu: SMatrix::<f64, 1, 0>::zeros(),
+            out_q: SMatrix::<f64, 0, 1>::zeros(),
+            out_v: SMatrix::<f64, 0, 1>::zeros(),
+            out_a: SMatrix::<f64, 0, 1>::zeros(),
+            out_w: SMatrix::<f64, 0, 0>::zeros(),
+            out_wd: SMatrix::<f64, 0, 0>::zeros(),
+            out_u: SMatrix::<f64, 0, 0>::zeros(),
+        };
+        assert!(model.physical::<3, 0>().is_none());
+        assert!(model.physical::<2, 0>().is_some());
+        assert!(model.proper::<2, 0, 1>([0]).is_none());
+    }
+}

@@ -13,6 +13,7 @@ mod discretize;
 mod error;
 mod expm;
 mod fixed;
+mod linalg;
 pub mod metrics;
 pub mod modal;
 mod realization;
@@ -25,6 +26,8 @@ mod zeros;
 
 pub use discretize::Discretization;
 pub use error::{Error, Result};
+pub use expm::expm;
+pub use fixed::{FixedSecondOrder, FixedStateSpace};
 pub use second_order::{OutputMap, SecondOrderModel};
 pub use state_space::StateSpace;
 pub use system::SecondOrderSystem;

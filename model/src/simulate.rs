@@ -1,1 +1,228 @@
-//! (in progress)
+//! Time responses: discrete `lsim`, continuous responses by exact
+//! discretization, and step responses.
+//!
+//! A discrete system is run as `x[k+1] = A x[k] + B u[k]`,
+//! `y[k] = C x[k] + D u[k]` for `k = 0 .. N-1` at times `t_k = k ts`.
+//! A continuous system is sampled at a step `h` and run the same way:
+//!
+//! * [`InputHold::Zoh`]: the input is held constant between samples; the
+//!   zero-order-hold discretization `[[A, B], [0, 0]] h` is exact for such
+//!   an input, so the samples are the exact continuous response;
+//! * [`InputHold::Linear`]: the input varies linearly between samples
+//!   (first-order hold, the rule of MATLAB's `lsim` with `'foh'`); exact for a
+//!   piecewise-linear input.
+//!
+//! Inputs are given as an `m x N` matrix, one column per sample, as in
+//! python-control's `forced_response`. The inner loop does not allocate: it
+//! is one matrix-vector product per step, unrolled for up to 8 states, and
+//! the input and output terms are matrix products over the whole record.
+
+mod recursion;
+mod response;
+mod sampling;
+mod step;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::{Error, Result, StateSpace, check};
+use recursion::{InputKind, Recursion};
+pub use response::Response;
+use sampling::Sampled;
+pub use step::{StepSettings, step};
+
+/// How a continuous system sees its input between two samples.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{StateSpace, simulate::{self, InputHold}};
+/// use nalgebra::DMatrix;
+///
+/// // an integrator x' = u fed the ramp u = t: x = t^2 / 2
+/// let sys = StateSpace::new(
+///     DMatrix::zeros(1, 1),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let u = DMatrix::from_fn(1, 11, |_, k| k as f64 * 0.1);
+/// let linear = simulate::lsim_continuous(&sys, &u, 0.1, None, InputHold::Linear)?;
+/// assert!((linear.outputs()[(0, 10)] - 0.5).abs() < 1e-12); // exact for a ramp
+/// let held = simulate::lsim_continuous(&sys, &u, 0.1, None, InputHold::Zoh)?;
+/// assert!((held.outputs()[(0, 10)] - 0.45).abs() < 1e-12); // lags by half a step
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InputHold {
+    /// Constant over each step (zero-order hold).
+    #[default]
+    Zoh,
+    /// Linear between consecutive samples (first-order hold).
+    Linear,
+}
+
+/// Checks the input record and the initial state; returns the initial state.
+fn checked_start(
+    sys: &StateSpace,
+    u: &DMatrix<f64>,
+    x0: Option<&DVector<f64>>,
+) -> Result<DVector<f64>> {
+    if u.nrows() != sys.n_inputs() || u.ncols() == 0 {
+        return Err(Error::Shape {
+            what: "u",
+            expected: format!(
+                "{} rows (one per input) and at least one column",
+                sys.n_inputs()
+            ),
+            rows: u.nrows(),
+            cols: u.ncols(),
+        });
+    }
+    check::finite("u", u)?;
+    match x0 {
+        None => Ok(DVector::zeros(sys.n_states())),
+        Some(x0) => {
+            if x0.len() != sys.n_states() {
+                return Err(Error::Shape {
+                    what: "x0",
+                    expected: format!("{}x1", sys.n_states()),
+                    rows: x0.len(),
+                    cols: 1,
+                });
+            }
+            if let Some(row) = x0.iter().position(|v| !v.is_finite()) {
+                return Err(Error::NonFinite {
+                    what: "x0",
+                    row,
+                    col: 0,
+                });
+            }
+            Ok(x0.clone())
+        }
+    }
+}
+
+/// Response of a discrete system to the input `u` (`m x N`, column `k` is
+/// `u[k]`) from the initial state `x0` (zero when `None`).
+///
+/// # Errors
+///
+/// [`Error::Unsupported`] for a continuous system (use [`lsim_continuous`]),
+/// [`Error::Shape`] with `"u"` unless `u` has one row per input and at least
+/// one column, or with `"x0"`, [`Error::NonFinite`] for `u` or `x0`.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{StateSpace, simulate};
+/// use nalgebra::DMatrix;
+///
+/// // an accumulator: y[k] = sum of u[0..k]
+/// let sys = StateSpace::new_discrete(
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::zeros(1, 1),
+///     1.0,
+/// )?;
+/// let u = DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]);
+/// let r = simulate::lsim(&sys, &u, None)?;
+/// assert_eq!(r.output(0), Some(vec![0.0, 1.0, 3.0, 6.0]));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn lsim(sys: &StateSpace, u: &DMatrix<f64>, x0: Option<&DVector<f64>>) -> Result<Response> {
+    let Some(ts) = sys.ts else {
+        return Err(Error::Unsupported {
+            reason: "lsim runs discrete systems; sample a continuous one with lsim_continuous"
+                .to_owned(),
+        });
+    };
+    let x0 = checked_start(sys, u, x0)?;
+    Ok(run_discrete(sys, ts, u.clone(), InputKind::Samples, &x0))
+}
+
+/// Runs a checked record `u` through a discrete system sampled at `ts`.
+fn run_discrete(
+    sys: &StateSpace,
+    ts: f64,
+    u: DMatrix<f64>,
+    kind: InputKind,
+    x0: &DVector<f64>,
+) -> Response {
+    let recursion = Recursion {
+        a: &sys.a,
+        b0: &sys.b,
+        b1: None,
+        c: &sys.c,
+        d: &sys.d,
+        h: ts,
+    };
+    recursion.run(u, kind, x0)
+}
+
+/// Response of a continuous system to the input samples `u` (`m x N`, column
+/// `k` taken at `t_k = k h`), sampled exactly at the step `h` with the given
+/// hold between samples.
+///
+/// # Errors
+///
+/// [`Error::Unsupported`] for a discrete system (use [`lsim`]),
+/// [`Error::InvalidArgument`] unless `h` is positive and finite, the errors
+/// of [`lsim`] for `u` and `x0`, and those of the matrix exponential.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{StateSpace, simulate::{self, InputHold}};
+/// use nalgebra::DMatrix;
+///
+/// // x' = -x + u with u = 1: x(t) = 1 - exp(-t), exact at every sample
+/// let sys = StateSpace::new(
+///     DMatrix::from_element(1, 1, -1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let r = simulate::lsim_continuous(&sys, &DMatrix::from_element(1, 11, 1.0), 0.1, None, InputHold::Zoh)?;
+/// assert!((r.outputs()[(0, 10)] - (1.0 - (-1.0_f64).exp())).abs() < 1e-14);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn lsim_continuous(
+    sys: &StateSpace,
+    u: &DMatrix<f64>,
+    h: f64,
+    x0: Option<&DVector<f64>>,
+    hold: InputHold,
+) -> Result<Response> {
+    if sys.is_discrete() {
+        return Err(Error::Unsupported {
+            reason: "lsim_continuous samples continuous systems; run a discrete one with lsim"
+                .to_owned(),
+        });
+    }
+    check::sampling_time(h)?;
+    let x0 = checked_start(sys, u, x0)?;
+    run_continuous(sys, h, hold, u.clone(), InputKind::Samples, &x0)
+}
+
+/// Runs a checked record `u` through a continuous system sampled exactly at
+/// the checked step `h`.
+fn run_continuous(
+    sys: &StateSpace,
+    h: f64,
+    hold: InputHold,
+    u: DMatrix<f64>,
+    kind: InputKind,
+    x0: &DVector<f64>,
+) -> Result<Response> {
+    let sampled = Sampled::new(sys, h, hold)?;
+    let recursion = Recursion {
+        a: &sampled.phi,
+        b0: &sampled.b0,
+        b1: sampled.b1.as_ref(),
+        c: &sys.c,
+        d: &sys.d,
+        h,
+    };
+    Ok(recursion.run(u, kind, x0))
+}

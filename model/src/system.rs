@@ -1,5 +1,373 @@
-//! A plain runtime second-order model (in progress).
+//! A plain runtime second-order model: matrices, names and outputs held as data.
 
-/// A second-order model held as plain matrices (in progress).
-#[derive(Debug, Clone)]
-pub struct SecondOrderSystem;
+use nalgebra::DMatrix;
+
+use crate::realization::checked;
+use crate::{OutputMap, Result, SecondOrderModel, check};
+
+/// A second-order model `M q'' + C q' + K q = -Kw w - Cw w' + Fu u` held as
+/// plain matrices, for models built at run time (the `model!` macro builds
+/// them at compile time).
+///
+/// Start from [`SecondOrderSystem::new`] and add inputs, outputs and names
+/// with the `with_*` methods; each checks its arguments against what is
+/// already there, so declare inputs before outputs. Until
+/// [`with_outputs`](SecondOrderSystem::with_outputs) is called, the outputs
+/// are the displacements of all coordinates, named like the coordinates.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+/// use nalgebra::DMatrix;
+///
+/// let sys = SecondOrderSystem::new(
+///     DMatrix::from_row_slice(2, 2, &[2.0, 0.0, 0.0, 1.0]),
+///     DMatrix::zeros(2, 2),
+///     DMatrix::from_row_slice(2, 2, &[3.0, -1.0, -1.0, 1.0]),
+/// )?
+/// .with_force_inputs(["f"], DMatrix::from_column_slice(2, 1, &[1.0, 0.0]))?;
+/// assert_eq!(sys.coordinate_names(), ["q0", "q1"]);
+/// assert_eq!(sys.output_names(), ["q0", "q1"]);
+/// assert_eq!(sys.physical()?.n_inputs(), 1);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SecondOrderSystem {
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    k: DMatrix<f64>,
+    kw: DMatrix<f64>,
+    cw: DMatrix<f64>,
+    fu: DMatrix<f64>,
+    coordinate_names: Vec<String>,
+    displacement_input_names: Vec<String>,
+    force_input_names: Vec<String>,
+    /// Declared outputs; `None` means "the displacement of every coordinate".
+    outputs: Option<(Vec<String>, OutputMap)>,
+}
+
+fn owned_names<I>(names: I) -> Vec<String>
+where
+    I: IntoIterator,
+    I::Item: Into<String>,
+{
+    names.into_iter().map(Into::into).collect()
+}
+
+impl SecondOrderSystem {
+    /// A model `M q'' + C q' + K q = 0` without inputs; coordinates named `q0, q1, ...`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`](crate::Error::Shape) with `what` `"M"`, `"C"` or `"K"`
+    /// unless all three are square of the same order (at least 1),
+    /// [`Error::NonFinite`](crate::Error::NonFinite),
+    /// [`Error::NotSymmetric`](crate::Error::NotSymmetric),
+    /// [`Error::NotPositiveDefinite`](crate::Error::NotPositiveDefinite) with
+    /// `what: "M"` when the mass matrix is singular or indefinite.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let singular = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
+    /// let err = SecondOrderSystem::new(singular, DMatrix::zeros(2, 2), DMatrix::identity(2, 2))
+    ///     .unwrap_err();
+    /// assert_eq!(err, Error::NotPositiveDefinite { what: "M" });
+    /// ```
+    pub fn new(m: DMatrix<f64>, c: DMatrix<f64>, k: DMatrix<f64>) -> Result<Self> {
+        let n = checked::mass_order(&m)?;
+        checked::matrix("C", &c, n, n)?;
+        checked::matrix("K", &k, n, n)?;
+        checked::cholesky_spd("M", &m)?;
+        check::symmetric("C", &c)?;
+        check::symmetric("K", &k)?;
+        Ok(Self {
+            m,
+            c,
+            k,
+            kw: DMatrix::zeros(n, 0),
+            cw: DMatrix::zeros(n, 0),
+            fu: DMatrix::zeros(n, 0),
+            coordinate_names: (0..n).map(|i| format!("q{i}")).collect(),
+            displacement_input_names: Vec::new(),
+            force_input_names: Vec::new(),
+            outputs: None,
+        })
+    }
+
+    /// Sets the displacement inputs `w`: their names and the couplings `Kw`, `Cw` (`n x n_w`).
+    ///
+    /// Replaces earlier displacement inputs.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`](crate::Error::Shape) with `what` `"Kw"` or `"Cw"`,
+    /// [`Error::NonFinite`](crate::Error::NonFinite),
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) when the number
+    /// of names is not `n_w` or a name repeats, and `Error::Shape` with
+    /// `"outputs.w"` when outputs declared earlier do not have `n_w` columns there.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// // mass on a spring k to the ground motion w: deflection q - w, so Kw = -k
+    /// let sys = SecondOrderSystem::new(
+    ///     DMatrix::from_element(1, 1, 1.0),
+    ///     DMatrix::zeros(1, 1),
+    ///     DMatrix::from_element(1, 1, 10.0),
+    /// )?
+    /// .with_displacement_inputs(["road"], DMatrix::from_element(1, 1, -10.0), DMatrix::zeros(1, 1))?;
+    /// assert_eq!(sys.displacement_input_names(), ["road"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_displacement_inputs<I>(
+        mut self,
+        names: I,
+        kw: DMatrix<f64>,
+        cw: DMatrix<f64>,
+    ) -> Result<Self>
+    where
+        I: IntoIterator,
+        I::Item: Into<String>,
+    {
+        let (n, n_w) = (self.n_coordinates(), kw.ncols());
+        checked::matrix("Kw", &kw, n, n_w)?;
+        checked::matrix("Cw", &cw, n, n_w)?;
+        let names = owned_names(names);
+        checked::names("displacement_input_names", &names, n_w)?;
+        if let Some((_, out)) = &self.outputs {
+            checked::output_map(out, n, n_w, self.fu.ncols())?;
+        }
+        self.kw = kw;
+        self.cw = cw;
+        self.displacement_input_names = names;
+        Ok(self)
+    }
+
+    /// Sets the force inputs `u`: their names and the distribution `Fu` (`n x n_u`).
+    ///
+    /// Replaces earlier force inputs.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`](crate::Error::Shape) with `what: "Fu"`,
+    /// [`Error::NonFinite`](crate::Error::NonFinite),
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) for a wrong
+    /// number of names or a duplicate, `Error::Shape` with `"outputs.u"` when
+    /// outputs declared earlier disagree.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(
+    ///     DMatrix::identity(2, 2),
+    ///     DMatrix::zeros(2, 2),
+    ///     DMatrix::identity(2, 2),
+    /// )?
+    /// // an actuator pushing the two masses apart
+    /// .with_force_inputs(["u"], DMatrix::from_column_slice(2, 1, &[1.0, -1.0]))?;
+    /// assert_eq!(sys.fu()[(1, 0)], -1.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_force_inputs<I>(mut self, names: I, fu: DMatrix<f64>) -> Result<Self>
+    where
+        I: IntoIterator,
+        I::Item: Into<String>,
+    {
+        let (n, n_u) = (self.n_coordinates(), fu.ncols());
+        checked::matrix("Fu", &fu, n, n_u)?;
+        let names = owned_names(names);
+        checked::names("force_input_names", &names, n_u)?;
+        if let Some((_, out)) = &self.outputs {
+            checked::output_map(out, n, self.kw.ncols(), n_u)?;
+        }
+        self.fu = fu;
+        self.force_input_names = names;
+        Ok(self)
+    }
+
+    /// Sets the outputs `y = Cq q + Cv q' + Ca q'' + Dw w + Dwd w' + Du u` and their names.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`](crate::Error::Shape) with `what` `"outputs.q"`, ...,
+    /// `"outputs.u"` when a block does not match the coordinates and inputs
+    /// declared so far, [`Error::NonFinite`](crate::Error::NonFinite),
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) for a wrong
+    /// number of names or a duplicate.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{OutputMap, SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let mut travel = OutputMap::zeros(1, 2, 0, 0);
+    /// travel.q[(0, 0)] = 1.0;
+    /// travel.q[(0, 1)] = -1.0;
+    /// let sys = SecondOrderSystem::new(
+    ///     DMatrix::identity(2, 2),
+    ///     DMatrix::zeros(2, 2),
+    ///     DMatrix::identity(2, 2),
+    /// )?
+    /// .with_outputs(["travel"], travel)?;
+    /// assert_eq!(sys.output_names(), ["travel"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_outputs<I>(mut self, names: I, outputs: OutputMap) -> Result<Self>
+    where
+        I: IntoIterator,
+        I::Item: Into<String>,
+    {
+        checked::output_map(
+            &outputs,
+            self.n_coordinates(),
+            self.kw.ncols(),
+            self.fu.ncols(),
+        )?;
+        let names = owned_names(names);
+        checked::names("output_names", &names, outputs.n_outputs())?;
+        self.outputs = Some((names, outputs));
+        Ok(self)
+    }
+
+    /// Names the coordinates (default `q0, q1, ...`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless there
+    /// are exactly `n` distinct names.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?
+    ///     .with_coordinate_names(["seat", "occupant"])?;
+    /// assert_eq!(sys.coordinate_names(), ["seat", "occupant"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_coordinate_names<I>(mut self, names: I) -> Result<Self>
+    where
+        I: IntoIterator,
+        I::Item: Into<String>,
+    {
+        let names = owned_names(names);
+        checked::names("coordinate_names", &names, self.n_coordinates())?;
+        self.coordinate_names = names;
+        Ok(self)
+    }
+
+    /// Number of coordinates `n`.
+    ///
+    /// ```
+    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(3, 3), DMatrix::zeros(3, 3), DMatrix::identity(3, 3))?;
+    /// assert_eq!(sys.n_coordinates(), 3);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn n_coordinates(&self) -> usize {
+        self.m.nrows()
+    }
+
+    /// The mass matrix `M`, borrowed.
+    ///
+    /// ```
+    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
+    /// assert_eq!(sys.mass(), &DMatrix::identity(2, 2));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn mass(&self) -> &DMatrix<f64> {
+        &self.m
+    }
+
+    /// The damping matrix `C`, borrowed.
+    ///
+    /// ```
+    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
+    /// assert_eq!(sys.damping(), &DMatrix::zeros(2, 2));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn damping(&self) -> &DMatrix<f64> {
+        &self.c
+    }
+
+    /// The stiffness matrix `K`, borrowed.
+    ///
+    /// ```
+    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
+    /// assert_eq!(sys.stiffness(), &DMatrix::identity(2, 2));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn stiffness(&self) -> &DMatrix<f64> {
+        &self.k
+    }
+
+    /// The default output map: the displacement of every coordinate.
+    fn coordinate_outputs(&self) -> OutputMap {
+        let n = self.n_coordinates();
+        let mut out = OutputMap::zeros(n, n, self.kw.ncols(), self.fu.ncols());
+        out.q.fill_with_identity();
+        out
+    }
+}
+
+impl SecondOrderModel for SecondOrderSystem {
+    fn m(&self) -> DMatrix<f64> {
+        self.m.clone()
+    }
+    fn c(&self) -> DMatrix<f64> {
+        self.c.clone()
+    }
+    fn k(&self) -> DMatrix<f64> {
+        self.k.clone()
+    }
+    fn kw(&self) -> DMatrix<f64> {
+        self.kw.clone()
+    }
+    fn cw(&self) -> DMatrix<f64> {
+        self.cw.clone()
+    }
+    fn fu(&self) -> DMatrix<f64> {
+        self.fu.clone()
+    }
+    fn coordinate_names(&self) -> Vec<&str> {
+        self.coordinate_names.iter().map(String::as_str).collect()
+    }
+    fn displacement_input_names(&self) -> Vec<&str> {
+        self.displacement_input_names
+            .iter()
+            .map(String::as_str)
+            .collect()
+    }
+    fn force_input_names(&self) -> Vec<&str> {
+        self.force_input_names.iter().map(String::as_str).collect()
+    }
+    fn output_names(&self) -> Vec<&str> {
+        match &self.outputs {
+            Some((names, _)) => names.iter().map(String::as_str).collect(),
+            None => self.coordinate_names(),
+        }
+    }
+    fn outputs(&self) -> OutputMap {
+        match &self.outputs {
+            Some((_, out)) => out.clone(),
+            None => self.coordinate_outputs(),
+        }
+    }
+}

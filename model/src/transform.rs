@@ -1,1 +1,187 @@
-//! (in progress)
+//! Structural transformations of a [`StateSpace`]: subsystems, state
+//! feedback, changes of state coordinates, new outputs.
+//!
+//! Each returns a new system with the same sampling time as the original.
+
+use nalgebra::DMatrix;
+
+use crate::linalg::solve;
+use crate::{Error, Result, StateSpace, check};
+
+impl StateSpace {
+    /// The subsystem from the inputs `inputs` to the outputs `outputs`
+    /// (indices into `u` and `y`, in the order given; repeats are allowed).
+    ///
+    /// `A` is kept; `B` keeps the chosen columns, `C` the chosen rows and
+    /// `D` the chosen rows and columns.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`] with `name: "inputs"` or `"outputs"` when
+    /// an index is out of range; the shape and finiteness errors of
+    /// [`StateSpace::new`] if the public fields were edited into an invalid
+    /// system.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::StateSpace;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -1.0]),
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, 2.0]),
+    ///     DMatrix::identity(2, 2),
+    ///     DMatrix::zeros(2, 2),
+    /// )?;
+    /// let siso = sys.select(&[1], &[0])?; // second input to first output
+    /// assert_eq!((siso.n_inputs(), siso.n_outputs()), (1, 1));
+    /// assert!((siso.b[(1, 0)] - 2.0).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn select(&self, inputs: &[usize], outputs: &[usize]) -> Result<StateSpace> {
+        self.checked()?;
+        check_indices("inputs", inputs, self.n_inputs())?;
+        check_indices("outputs", outputs, self.n_outputs())?;
+        let b = self.b.select_columns(inputs);
+        let c = self.c.select_rows(outputs);
+        let d = self.d.select_rows(outputs).select_columns(inputs);
+        self.rebuilt(self.a.clone(), b, c, d)
+    }
+
+    /// The closed loop under the state feedback `u = -K x + v`, with the new
+    /// input `v`: `(A - B K, B, C - D K, D)`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`] with `what: "K"` unless `K` is `m x n`,
+    /// [`Error::NonFinite`] when it holds NaN or an infinity; the shape and
+    /// finiteness errors of [`StateSpace::new`] for an invalid system.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::StateSpace;
+    /// use nalgebra::DMatrix;
+    ///
+    /// // x'' = u with u = -4 x - 2 x' + v: poles -1 ± i√3.
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    ///     DMatrix::zeros(1, 1),
+    /// )?;
+    /// let closed = sys.state_feedback(&DMatrix::from_row_slice(1, 2, &[4.0, 2.0]))?;
+    /// let poles = closed.poles()?;
+    /// assert!((poles[1].re + 1.0).abs() < 1e-14);
+    /// assert!((poles[1].im - 3f64.sqrt()).abs() < 1e-14);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn state_feedback(&self, k: &DMatrix<f64>) -> Result<StateSpace> {
+        self.checked()?;
+        check::shape("K", k, self.n_inputs(), self.n_states())?;
+        check::finite("K", k)?;
+        let a = &self.a - &self.b * k;
+        let c = &self.c - &self.d * k;
+        self.rebuilt(a, self.b.clone(), c, self.d.clone())
+    }
+
+    /// The same system in the state coordinates `z` with `x = T z`:
+    /// `(T^-1 A T, T^-1 B, C T, D)`. Poles, zeros and the transfer matrix are
+    /// unchanged.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`] with `what: "T"` unless `T` is `n x n`,
+    /// [`Error::NonFinite`] on NaN or infinity, [`Error::Singular`] with
+    /// `what: "T"` when `T` is singular to working precision (reciprocal
+    /// condition number below `n eps`); the shape and finiteness errors of
+    /// [`StateSpace::new`] for an invalid system.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::StateSpace;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -2.0, -3.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    ///     DMatrix::zeros(1, 1),
+    /// )?;
+    /// // Swap the two states.
+    /// let t = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0]);
+    /// let swapped = sys.similarity(&t)?;
+    /// assert!((swapped.a[(1, 0)] - 1.0).abs() < 1e-15);
+    /// assert!((swapped.c[(0, 1)] - 1.0).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn similarity(&self, t: &DMatrix<f64>) -> Result<StateSpace> {
+        self.checked()?;
+        let n = self.n_states();
+        check::shape("T", t, n, n)?;
+        check::finite("T", t)?;
+        let a = solve("T", t, &(&self.a * t))?;
+        let b = solve("T", t, &self.b)?;
+        let c = &self.c * t;
+        self.rebuilt(a, b, c, self.d.clone())
+    }
+
+    /// The same dynamics `(A, B)` with new outputs `y = C x + D u`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Shape`] unless `c` is `q x n` and `d` is `q x m` for some
+    /// `q`, [`Error::NonFinite`] on NaN or infinity; the shape and
+    /// finiteness errors of [`StateSpace::new`] for an invalid system.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::StateSpace;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -2.0, -3.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    ///     DMatrix::zeros(1, 1),
+    /// )?;
+    /// // Observe position and velocity.
+    /// let full = sys.with_outputs(DMatrix::identity(2, 2), DMatrix::zeros(2, 1))?;
+    /// assert_eq!(full.n_outputs(), 2);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_outputs(&self, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<StateSpace> {
+        self.checked()?;
+        check::shape("C", &c, c.nrows(), self.n_states())?;
+        check::shape("D", &d, c.nrows(), self.n_inputs())?;
+        self.rebuilt(self.a.clone(), self.b.clone(), c, d)
+    }
+
+    /// A checked system with the sampling time of `self`.
+    fn rebuilt(
+        &self,
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+    ) -> Result<StateSpace> {
+        match self.ts {
+            Some(ts) => StateSpace::new_discrete(a, b, c, d, ts),
+            None => StateSpace::new(a, b, c, d),
+        }
+    }
+}
+
+/// Fails with [`Error::InvalidArgument`] at the first index `>= len`.
+pub(crate) fn check_indices(name: &'static str, indices: &[usize], len: usize) -> Result<()> {
+    match indices.iter().find(|&&i| i >= len) {
+        Some(bad) => Err(Error::InvalidArgument {
+            name,
+            reason: format!("index {bad} out of range for {len} {name}"),
+        }),
+        None => Ok(()),
+    }
+}

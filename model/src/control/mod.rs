@@ -1,1 +1,46 @@
-//! (in progress)
+//! Riccati equations and digital control design for discrete-time systems.
+//!
+//! Notation used throughout this module: a discrete plant
+//! `x[k+1] = A x[k] + B u[k]` with `n` states and `m` inputs, state feedback
+//! `u[k] = -K x[k]` (the sign convention of MATLAB and python-control), the
+//! closed loop `A - B K`, and the quadratic cost
+//!
+//! ```text
+//! J = sum_k  x[k]' Q x[k] + 2 x[k]' S u[k] + u[k]' R u[k]
+//! ```
+//!
+//! * [`dare`], [`dare_cross`] and the configurable [`Dare`] solve the discrete
+//!   algebraic Riccati equation (structure-preserving doubling followed by
+//!   Newton refinement, residual checked);
+//! * [`dlqr`] and [`dlqr_cross`] give the optimal gain as an [`Lqr`];
+//! * [`place`] and [`Place`] assign the closed-loop poles of a single-input
+//!   system by orthogonal deflation (no Ackermann formula, no controllability
+//!   matrix);
+//! * [`augment_integral`] adds discrete integrators of chosen outputs;
+//! * [`staircase`], [`is_controllable`] and [`is_stabilizable`] decide
+//!   controllability by an orthogonal staircase reduction.
+
+mod controllability;
+mod integral;
+mod lqr;
+mod place;
+mod riccati;
+mod sda;
+mod stein;
+
+pub use controllability::{Staircase, is_controllable, is_stabilizable, staircase};
+pub use integral::augment_integral;
+pub use lqr::{Lqr, dlqr, dlqr_cross};
+pub use place::{Place, Placement, place};
+pub use riccati::{Dare, DareSolution, dare, dare_cross};
+
+use nalgebra::Complex;
+
+/// `a+bi` with enough digits to recognise a pole in an error message.
+fn fmt_complex(z: Complex<f64>) -> String {
+    if z.im == 0.0 {
+        format!("{:.10}", z.re)
+    } else {
+        format!("{:.10}{:+.10}i", z.re, z.im)
+    }
+}

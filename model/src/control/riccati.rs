@@ -1,0 +1,655 @@
+//! The discrete algebraic Riccati equation (DARE).
+//!
+//! ```text
+//! X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q
+//! ```
+//!
+//! `A` is `n x n`, `B` `n x m`, `Q` `n x n` symmetric, `R` `m x m` symmetric,
+//! `S` `n x m`. The *stabilizing* solution `X` (symmetric) makes the closed loop
+//! `A - B K` with `K = (R + B'XB)^-1 (B'XA + S')` have every eigenvalue strictly
+//! inside the unit circle. `Q` may be indefinite and `R` singular, as long as
+//! `R + B'XB` is invertible at the solution.
+//!
+//! Algorithm:
+//! 1. when `R` is not safely positive definite, the shift `X = X0 + Y`,
+//!    `X0 = alpha I`, turns the equation into one in `Y` with
+//!    `R~ = R + B'X0B`, `Q~ = Q + A'X0A - X0`, `S~ = S + A'X0B` and `R~`
+//!    invertible (the stabilizing solution is unique, so nothing is lost);
+//! 2. the cross term is eliminated (`A - B R~^-1 S~'`, `Q~ - S~ R~^-1 S~'`) and
+//!    the equation solved by structure-preserving doubling (see `sda.rs`);
+//! 3. Newton (Hewer) steps on the *original* data refine `X`: each solves the
+//!    Stein equation `N = Ac' N Ac + F(X)` by doubling, with `Ac = A - B K`,
+//!    and is kept only if the residual `F(X)` decreases;
+//! 4. the closed loop is checked for stability and the relative residual is
+//!    returned.
+//!
+//! References: P. Benner, A. J. Laub, V. Mehrmann, "A collection of benchmark
+//! examples for the numerical solution of algebraic Riccati equations II:
+//! discrete-time case", TU Chemnitz SPC 95_23, 1995 (the DAREX collection used
+//! in the tests); E.K.-W. Chu, H.-Y. Fan, W.-W. Lin, C.-S. Wang,
+//! "Structure-preserving algorithms for periodic discrete-time algebraic
+//! Riccati equations", Int. J. Control 77, 2004; G. A. Hewer, "An iterative
+//! technique for the computation of the steady state gains for the discrete
+//! optimal regulator", IEEE TAC 16, 1971.
+
+use nalgebra::{Complex, DMatrix, SymmetricEigen};
+
+use super::controllability::staircase;
+use super::fmt_complex;
+use super::sda::doubling;
+use super::stein::stein;
+use crate::linalg::{Order, eigenvalues, solve, spectral_radius, sym};
+use crate::{Error, Result, check};
+
+/// Closed-loop poles closer than this to the unit circle count as on it.
+const STABILITY_MARGIN: f64 = 1e3 * f64::EPSILON;
+
+/// Settings of the DARE solver; [`Dare::default`] suits almost every problem.
+///
+/// The equation, with `A` `n x n`, `B` `n x m`, `Q` and `R` symmetric, `S`
+/// `n x m`, is
+///
+/// ```text
+/// X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q
+/// ```
+///
+/// and the *stabilizing* solution makes every eigenvalue of `A - B K`,
+/// `K = (R + B'XB)^-1 (B'XA + S')`, lie strictly inside the unit circle. `Q`
+/// may be indefinite and `R` singular as long as `R + B'XB` is invertible.
+///
+/// Method: when `R` is not safely definite the equation is shifted by
+/// `X0 = alpha I` (which leaves the stabilizing solution unchanged); the
+/// cross term is eliminated and the equation solved by structure-preserving
+/// doubling (E. K.-W. Chu, H.-Y. Fan, W.-W. Lin, C.-S. Wang, Int. J. Control
+/// 77, 2004); Newton (Hewer) steps on the original data refine `X` while the
+/// residual falls (G. A. Hewer, IEEE TAC 16, 1971); the closed loop is
+/// checked and the relative residual returned. The tests replay the DAREX
+/// benchmark collection (Benner, Laub, Mehrmann, TU Chemnitz SPC 95_23, 1995).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::control::Dare;
+/// use nalgebra::DMatrix;
+///
+/// // x[k+1] = x[k] + u[k], cost x^2 + u^2: X = (1 + sqrt 5) / 2
+/// let one = DMatrix::from_element(1, 1, 1.0);
+/// let sol = Dare::default().with_max_iterations(50).solve(&one, &one, &one, &one)?;
+/// assert!((sol.x()[(0, 0)] - (1.0 + 5f64.sqrt()) / 2.0).abs() < 1e-14);
+/// assert!(sol.residual() < 1e-15);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dare {
+    tolerance: f64,
+    max_iterations: usize,
+    refinement_steps: usize,
+}
+
+impl Default for Dare {
+    /// Tolerance `1e-13` on the relative change of the doubling iterates,
+    /// at most 100 doublings and 4 Newton refinement steps.
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-13,
+            max_iterations: 100,
+            refinement_steps: 4,
+        }
+    }
+}
+
+impl Dare {
+    /// Relative change of the doubling iterates at which they count as converged.
+    ///
+    /// Values that are not positive and finite are ignored.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let s = Dare::default().with_tolerance(1e-12);
+    /// assert!((s.tolerance() - 1e-12).abs() < 1e-30);
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// assert!(s.solve(&one, &one, &one, &one)?.residual() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        if tolerance.is_finite() && tolerance > 0.0 {
+            self.tolerance = tolerance;
+        }
+        self
+    }
+
+    /// Largest number of doubling steps (each squares the convergence factor).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::{Error, control::Dare}; use nalgebra::DMatrix;
+    /// assert_eq!(Dare::default().with_max_iterations(60).max_iterations(), 60);
+    /// // One doubling is not enough for x = x / (1 + x) + 1 to 1e-13.
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// let few = Dare::default().with_max_iterations(1).solve(&one, &one, &one, &one);
+    /// assert!(matches!(few, Err(Error::NoConvergence { iterations: 1, .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations.max(1);
+        self
+    }
+
+    /// Largest number of Newton refinement steps after the doubling (0 turns
+    /// refinement off).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let unrefined = Dare::default().with_refinement_steps(0);
+    /// assert_eq!(unrefined.refinement_steps(), 0);
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// assert_eq!(unrefined.solve(&one, &one, &one, &one)?.refinements(), 0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_refinement_steps(mut self, steps: usize) -> Self {
+        self.refinement_steps = steps;
+        self
+    }
+
+    /// The convergence tolerance of the doubling iteration.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare;
+    /// assert!(Dare::default().tolerance() > 0.0);
+    /// ```
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The largest number of doubling steps.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare;
+    /// assert_eq!(Dare::default().max_iterations(), 100);
+    /// ```
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+
+    /// The largest number of Newton refinement steps.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare;
+    /// assert_eq!(Dare::default().refinement_steps(), 4);
+    /// ```
+    pub fn refinement_steps(&self) -> usize {
+        self.refinement_steps
+    }
+
+    /// Solves the DARE without cross term (`S = 0`).
+    ///
+    /// # Errors
+    ///
+    /// As [`Dare::solve_cross`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::control::Dare;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.0, 1.0]);
+    /// let b = DMatrix::from_row_slice(2, 1, &[0.005, 0.1]);
+    /// let sol = Dare::default().solve(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1))?;
+    /// assert!(sol.closed_loop_poles().iter().all(|p| p.norm() < 1.0));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn solve(
+        &self,
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+    ) -> Result<DareSolution> {
+        let s = DMatrix::zeros(a.nrows(), b.ncols());
+        self.solve_cross(a, b, q, r, &s)
+    }
+
+    /// Solves the DARE with cross term `S`; returns the stabilizing solution
+    /// with its gain, closed-loop poles and residual.
+    ///
+    /// # Errors
+    ///
+    /// * [`Error::Shape`] when `A` is not square, `B` has no column or a wrong
+    ///   number of rows, or `Q`, `R`, `S` do not match;
+    /// * [`Error::NonFinite`] on NaN or infinity;
+    /// * [`Error::NotSymmetric`] when `Q` or `R` is not symmetric;
+    /// * [`Error::Singular`] (`"R + B'XB"`) when `R + B'XB` is singular;
+    /// * [`Error::NoStabilizingSolution`] when `(A, B)` is not stabilizable or
+    ///   the symplectic pencil has eigenvalues on the unit circle;
+    /// * [`Error::NoConvergence`] when the doubling does not converge.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::control::Dare;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let a = DMatrix::from_row_slice(2, 2, &[0.9, 0.2, 0.0, 1.1]);
+    /// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+    /// let q = DMatrix::identity(2, 2);
+    /// let r = DMatrix::from_element(1, 1, 0.5);
+    /// let s = DMatrix::from_row_slice(2, 1, &[0.1, 0.05]);
+    /// let sol = Dare::default().solve_cross(&a, &b, &q, &r, &s)?;
+    /// assert!(sol.residual() < 1e-14);
+    /// assert_eq!(sol.gain().shape(), (1, 2));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn solve_cross(
+        &self,
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+        s: &DMatrix<f64>,
+    ) -> Result<DareSolution> {
+        let data = Data::checked(a, b, q, r, s)?;
+        let mut last_err = None;
+        for alpha in data.shifts()? {
+            match self.solve_shifted(&data, alpha) {
+                Ok(sol) => return Ok(sol),
+                Err(err @ Error::Singular { .. }) => return Err(err),
+                Err(err) => last_err = Some(err),
+            }
+        }
+        Err(data.explain_failure(last_err))
+    }
+
+    /// Doubling on the problem shifted by `X0 = alpha I`, then refinement.
+    fn solve_shifted(&self, data: &Data<'_>, alpha: f64) -> Result<DareSolution> {
+        let (a, b, n) = (data.a, data.b, data.a.nrows());
+        let x0 = DMatrix::identity(n, n) * alpha;
+        let r_t = sym(&(data.r + b.transpose() * &x0 * b));
+        let q_t = sym(&(data.q + a.transpose() * &x0 * a - &x0));
+        let s_t = data.s + a.transpose() * &x0 * b;
+        let rinv_st = solve("R + B'XB", &r_t, &s_t.transpose())?;
+        let rinv_bt = solve("R + B'XB", &r_t, &b.transpose())?;
+        let a_s = a - b * &rinv_st;
+        let q_s = sym(&(q_t - &s_t * &rinv_st));
+        let g = sym(&(b * rinv_bt));
+        let dbl = doubling(&a_s, &g, &q_s, self.tolerance, self.max_iterations)?;
+        let x = sym(&(x0 + dbl.x));
+        let (x, refinements) = self.refine(data, x)?;
+        data.finish(x, dbl.iterations, refinements)
+    }
+
+    /// Newton (Hewer) steps on the original equation, kept while the residual falls.
+    fn refine(&self, data: &Data<'_>, mut x: DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
+        let mut current = data.residual(&x)?;
+        let mut steps = 0;
+        while steps < self.refinement_steps && current.relative > 4.0 * f64::EPSILON {
+            let k = data.gain(&x)?;
+            let ac = data.a - data.b * &k;
+            let Some(n) = stein(&ac, &current.matrix, 64) else {
+                break;
+            };
+            let candidate = sym(&(&x + n));
+            let Ok(next) = data.residual(&candidate) else {
+                break;
+            };
+            if next.relative >= current.relative {
+                break;
+            }
+            x = candidate;
+            current = next;
+            steps += 1;
+        }
+        Ok((x, steps))
+    }
+}
+
+/// The stabilizing solution of a DARE with what was learned solving it.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::control::Dare;
+/// use nalgebra::DMatrix;
+///
+/// let a = DMatrix::from_element(1, 1, 2.0);
+/// let one = DMatrix::from_element(1, 1, 1.0);
+/// let sol = Dare::default().solve(&a, &one, &one, &one)?;
+/// // x = 4x - 4x^2/(1+x) + 1, i.e. x^2 - 4x - 1 = 0: x = 2 + sqrt 5
+/// assert!((sol.x()[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-13);
+/// assert!(sol.closed_loop_poles()[0].norm() < 1.0);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DareSolution {
+    x: DMatrix<f64>,
+    gain: DMatrix<f64>,
+    poles: Vec<Complex<f64>>,
+    residual: f64,
+    iterations: usize,
+    refinements: usize,
+}
+
+impl DareSolution {
+    /// The stabilizing solution `X` (symmetric, `n x n`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
+    /// assert_eq!(sol.x().shape(), (1, 1));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn x(&self) -> &DMatrix<f64> {
+        &self.x
+    }
+
+    /// The optimal gain `K = (R + B'XB)^-1 (B'XA + S')` (`m x n`, `u = -K x`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
+    /// let x = sol.x()[(0, 0)];
+    /// assert!((sol.gain()[(0, 0)] - x / (1.0 + x)).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn gain(&self) -> &DMatrix<f64> {
+        &self.gain
+    }
+
+    /// Eigenvalues of `A - B K`, by decreasing modulus; all inside the unit circle.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
+    /// assert!(sol.closed_loop_poles()[0].norm() < 1.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
+        &self.poles
+    }
+
+    /// Relative residual `||F(X)||_F / (||A'XA||_F + ||X||_F + ||L M^-1 L'||_F + ||Q||_F)`
+    /// with `F(X)` the DARE residual, `L = A'XB + S`, `M = R + B'XB`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.residual() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn residual(&self) -> f64 {
+        self.residual
+    }
+
+    /// Doubling steps taken.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.iterations() >= 1);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// Newton refinement steps kept.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
+    /// let one = DMatrix::from_element(1, 1, 1.0);
+    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.refinements() <= 4);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn refinements(&self) -> usize {
+        self.refinements
+    }
+}
+
+/// The stabilizing solution `X` of the DARE without cross term.
+///
+/// Solves `X = A'XA - A'XB (R + B'XB)^-1 B'XA + Q` with [`Dare::default`];
+/// use [`Dare`] for the gain, the closed-loop poles and the residual.
+///
+/// # Errors
+///
+/// As [`Dare::solve_cross`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::control::dare;
+/// use nalgebra::DMatrix;
+///
+/// // DAREX example 1 (van Dooren 1981): X = (1 + sqrt 5)/2 * Q
+/// let a = DMatrix::from_row_slice(2, 2, &[4.0, 3.0, -4.5, -3.5]);
+/// let b = DMatrix::from_row_slice(2, 1, &[1.0, -1.0]);
+/// let q = DMatrix::from_row_slice(2, 2, &[9.0, 6.0, 6.0, 4.0]);
+/// let r = DMatrix::from_element(1, 1, 1.0);
+/// let x = dare(&a, &b, &q, &r)?;
+/// let expected = &q * ((1.0 + 5f64.sqrt()) / 2.0);
+/// assert!((x - expected).amax() < 1e-12);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn dare(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    Ok(Dare::default().solve(a, b, q, r)?.x)
+}
+
+/// The stabilizing solution `X` of the DARE with cross term `S`:
+/// `X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q`.
+///
+/// # Errors
+///
+/// As [`Dare::solve_cross`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::control::dare_cross;
+/// use nalgebra::DMatrix;
+///
+/// // scalar: x = a^2 x - (a x b + s)^2 / (r + b^2 x) + q
+/// let m = |v: f64| DMatrix::from_element(1, 1, v);
+/// let x = dare_cross(&m(1.0), &m(1.0), &m(1.0), &m(1.0), &m(0.5))?[(0, 0)];
+/// let res = x - (x - (x + 0.5).powi(2) / (1.0 + x) + 1.0);
+/// assert!(res.abs() < 1e-14);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn dare_cross(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    s: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    Ok(Dare::default().solve_cross(a, b, q, r, s)?.x)
+}
+
+/// The checked data of one DARE.
+struct Data<'a> {
+    a: &'a DMatrix<f64>,
+    b: &'a DMatrix<f64>,
+    q: &'a DMatrix<f64>,
+    r: &'a DMatrix<f64>,
+    s: &'a DMatrix<f64>,
+}
+
+/// The residual matrix `F(X)` and its relative size.
+struct Residual {
+    matrix: DMatrix<f64>,
+    relative: f64,
+}
+
+impl<'a> Data<'a> {
+    fn checked(
+        a: &'a DMatrix<f64>,
+        b: &'a DMatrix<f64>,
+        q: &'a DMatrix<f64>,
+        r: &'a DMatrix<f64>,
+        s: &'a DMatrix<f64>,
+    ) -> Result<Self> {
+        let n = check::square("A", a)?;
+        let m = b.ncols();
+        if m == 0 {
+            return Err(Error::Shape {
+                what: "B",
+                expected: format!("{n}xm with m >= 1"),
+                rows: b.nrows(),
+                cols: 0,
+            });
+        }
+        check::shape("B", b, n, m)?;
+        check::shape("Q", q, n, n)?;
+        check::shape("R", r, m, m)?;
+        check::shape("S", s, n, m)?;
+        for (what, mat) in [("A", a), ("B", b), ("Q", q), ("R", r), ("S", s)] {
+            check::finite(what, mat)?;
+        }
+        check::symmetric("Q", q)?;
+        check::symmetric("R", r)?;
+        Ok(Self { a, b, q, r, s })
+    }
+
+    /// Shifts `alpha` of `X0 = alpha I` to try, in order: none when `R` is
+    /// safely positive definite, else a scale of `Q` (or of `R / B'B`) and two
+    /// larger ones in case the first makes the doubling break down.
+    fn shifts(&self) -> Result<Vec<f64>> {
+        let r = sym(self.r);
+        let eig = SymmetricEigen::try_new(r, f64::EPSILON, 1000)
+            .ok_or(Error::NoConvergence {
+                algorithm: "symmetric eigenvalues of R",
+                iterations: 1000,
+                residual: f64::NAN,
+            })?
+            .eigenvalues;
+        let big = eig.amax();
+        let small = eig.min();
+        if small > 1e-10 * big {
+            return Ok(vec![0.0]);
+        }
+        let qn = self.q.norm();
+        let bn = self.b.norm_squared();
+        if bn == 0.0 {
+            return Err(Error::Singular { what: "R + B'XB" });
+        }
+        let alpha = if qn > 0.0 {
+            qn
+        } else if big > 0.0 {
+            big / bn
+        } else {
+            1.0
+        };
+        Ok(vec![alpha, 10.0 * alpha, 100.0 * alpha])
+    }
+
+    /// `K = (R + B'XB)^-1 (B'XA + S')`.
+    fn gain(&self, x: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+        let (a, b) = (self.a, self.b);
+        let m = sym(&(self.r + b.transpose() * x * b));
+        solve(
+            "R + B'XB",
+            &m,
+            &(b.transpose() * x * a + self.s.transpose()),
+        )
+    }
+
+    fn residual(&self, x: &DMatrix<f64>) -> Result<Residual> {
+        let (a, b) = (self.a, self.b);
+        let axa = a.transpose() * x * a;
+        let l = a.transpose() * x * b + self.s;
+        let m = sym(&(self.r + b.transpose() * x * b));
+        let mid = sym(&(&l * solve("R + B'XB", &m, &l.transpose())?));
+        let matrix = sym(&(&axa - x - &mid + self.q));
+        let scale = axa.norm() + x.norm() + mid.norm() + self.q.norm();
+        let relative = if scale > 0.0 {
+            matrix.norm() / scale
+        } else {
+            0.0
+        };
+        Ok(Residual { matrix, relative })
+    }
+
+    /// Gain, poles and residual of a refined `X`; fails unless the loop is stable.
+    fn finish(
+        &self,
+        x: DMatrix<f64>,
+        iterations: usize,
+        refinements: usize,
+    ) -> Result<DareSolution> {
+        let gain = self.gain(&x)?;
+        let poles = eigenvalues(&(self.a - self.b * &gain), Order::DecreasingModulus)?;
+        let radius = spectral_radius(&poles);
+        if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
+            return Err(Error::NoStabilizingSolution {
+                reason: format!("closed-loop spectral radius {radius} is not below one"),
+            });
+        }
+        let residual = self.residual(&x)?.relative;
+        Ok(DareSolution {
+            x,
+            gain,
+            poles,
+            residual,
+            iterations,
+            refinements,
+        })
+    }
+
+    /// The most telling error once every shift failed: an unstabilizable mode
+    /// if there is one, else the solver's own error.
+    fn explain_failure(&self, last: Option<Error>) -> Error {
+        if let Ok(st) = staircase(self.a, self.b)
+            && let Ok(modes) = st.uncontrollable_poles()
+            && let Some(z) = modes.iter().find(|z| z.norm() >= 1.0 - STABILITY_MARGIN)
+        {
+            return Error::NoStabilizingSolution {
+                reason: format!(
+                    "(A, B) is not stabilizable: the uncontrollable mode at z = {} has |z| = {} >= 1",
+                    fmt_complex(*z),
+                    z.norm()
+                ),
+            };
+        }
+        match last {
+            Some(Error::NoStabilizingSolution { reason }) => Error::NoStabilizingSolution {
+                reason: format!(
+                    "{reason}; the symplectic pencil has eigenvalues on (or numerically near) the unit circle, e.g. a mode on the unit circle that Q does not see"
+                ),
+            },
+            Some(err) => err,
+            None => Error::NoStabilizingSolution {
+                reason: "no shift left to try".to_owned(),
+            },
+        }
+    }
+}

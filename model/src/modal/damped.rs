@@ -1,0 +1,258 @@
+//! Damped modes: eigenvalues of a state matrix with natural frequency and
+//! damping ratio, reported like MATLAB's `damp`.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Complex, DMatrix};
+
+use crate::linalg::{self, Order};
+use crate::{Result, StateSpace, check};
+
+/// One mode of a linear system: an eigenvalue and the continuous-time
+/// quantities derived from it.
+///
+/// With the continuous-time eigenvalue `s` (for a discrete system
+/// `s = ln(z) / ts`): natural frequency `wn = |s|`, damping ratio
+/// `zeta = -cos(arg s)` (that is `-Re(s) / |s|`, and `-1` at `s = 0`, as
+/// MATLAB reports it), time constant `-1 / Re(s)` for a decaying mode.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal;
+/// use nalgebra::DMatrix;
+///
+/// // x'' + 2 zeta wn x' + wn^2 x = 0 with wn = 10, zeta = 0.1
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -100.0, -2.0]);
+/// let modes = modal::damped(&a)?;
+/// assert_eq!(modes.len(), 1); // the conjugate pair is reported once
+/// assert!((modes[0].natural_frequency() - 10.0).abs() < 1e-12);
+/// assert!((modes[0].damping_ratio() - 0.1).abs() < 1e-12);
+/// assert!(modes[0].is_oscillatory());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedMode {
+    eigenvalue: Complex<f64>,
+    s: Complex<f64>,
+}
+
+impl DampedMode {
+    /// The eigenvalue of the state matrix as computed (`s` for a continuous
+    /// system, `z` for a discrete one), with non-negative imaginary part.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
+    /// assert!((modes[0].eigenvalue().re - 0.5).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn eigenvalue(&self) -> Complex<f64> {
+        self.eigenvalue
+    }
+
+    /// The continuous-time eigenvalue `s` (equal to [`eigenvalue`](Self::eigenvalue)
+    /// for a continuous system, `ln(z) / ts` for a discrete one).
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
+    /// assert!((modes[0].continuous_eigenvalue().re - 0.5_f64.ln() / 0.1).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn continuous_eigenvalue(&self) -> Complex<f64> {
+        self.s
+    }
+
+    /// Natural frequency `wn = |s|` in rad/s.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped(&DMatrix::from_element(1, 1, -3.0))?;
+    /// assert!((modes[0].natural_frequency() - 3.0).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn natural_frequency(&self) -> f64 {
+        self.s.norm()
+    }
+
+    /// Natural frequency `wn / (2 pi)` in Hz.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped(&DMatrix::from_element(1, 1, -2.0 * std::f64::consts::PI))?;
+    /// assert!((modes[0].natural_frequency_hz() - 1.0).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn natural_frequency_hz(&self) -> f64 {
+        self.natural_frequency() / (2.0 * PI)
+    }
+
+    /// Damping ratio `zeta = -cos(arg s)`: 1 for a stable real pole, -1 for an
+    /// unstable one and for `s = 0`, between them for a conjugate pair.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped(&DMatrix::from_element(1, 1, -3.0))?;
+    /// assert!((modes[0].damping_ratio() - 1.0).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn damping_ratio(&self) -> f64 {
+        -self.s.arg().cos()
+    }
+
+    /// Time constant `-1 / Re(s)` in seconds of a decaying mode, `None` when
+    /// the mode does not decay.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped(&DMatrix::from_element(1, 1, -4.0))?;
+    /// assert_eq!(modes[0].time_constant(), Some(0.25));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn time_constant(&self) -> Option<f64> {
+        (self.s.re < 0.0).then(|| -1.0 / self.s.re)
+    }
+
+    /// Whether this entry stands for a conjugate pair (non-zero imaginary part of `s`).
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::damped(&DMatrix::from_element(1, 1, -4.0))?;
+    /// assert!(!modes[0].is_oscillatory());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn is_oscillatory(&self) -> bool {
+        self.s.im > 0.0
+    }
+}
+
+/// Eigenvalues of `a` from its real Schur form (scaled and balanced first,
+/// see the crate's shared eigenvalue routine).
+fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    linalg::eigenvalues(a, Order::AscendingReal)
+}
+
+/// Sorted by natural frequency, then by imaginary part, conjugates dropped.
+fn collect(modes: impl Iterator<Item = DampedMode>) -> Vec<DampedMode> {
+    let mut modes: Vec<DampedMode> = modes.filter(|m| m.eigenvalue.im >= 0.0).collect();
+    modes.sort_by(|a, b| {
+        a.natural_frequency()
+            .total_cmp(&b.natural_frequency())
+            .then(a.s.im.total_cmp(&b.s.im))
+            .then(a.s.re.total_cmp(&b.s.re))
+    });
+    modes
+}
+
+/// Modes of the continuous state matrix `a`, like MATLAB's `damp`.
+///
+/// Every real eigenvalue (including overdamped and unstable poles) is one
+/// entry; a conjugate pair is one entry with positive imaginary part. Sorted
+/// by ascending natural frequency.
+///
+/// # Errors
+///
+/// [`Error::Shape`](crate::Error::Shape) unless `a` is square, [`Error::NonFinite`](crate::Error::NonFinite),
+/// [`Error::NoConvergence`](crate::Error::NoConvergence) if the Schur iteration stalls.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal;
+/// use nalgebra::DMatrix;
+///
+/// // overdamped: poles -1 and -4
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -5.0]);
+/// let modes = modal::damped(&a)?;
+/// assert_eq!(modes.len(), 2);
+/// assert!((modes[0].natural_frequency() - 1.0).abs() < 1e-12);
+/// assert!((modes[1].natural_frequency() - 4.0).abs() < 1e-12);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn damped(a: &DMatrix<f64>) -> Result<Vec<DampedMode>> {
+    let poles = eigenvalues(a)?;
+    Ok(collect(
+        poles.into_iter().map(|s| DampedMode { eigenvalue: s, s }),
+    ))
+}
+
+/// Modes of the discrete state matrix `a` sampled at `ts`, through
+/// `s = ln(z) / ts` (principal logarithm, as MATLAB does).
+///
+/// A pole on the negative real axis `z = -r` maps to `s = (ln r + i pi) / ts`:
+/// an oscillation at the Nyquist frequency `pi / ts`, reported once (with
+/// positive imaginary part) for each such eigenvalue. A pole at `z = 0`
+/// gives `s = -inf`: natural frequency infinite, damping ratio 1, time
+/// constant 0 (a deadbeat mode).
+///
+/// # Errors
+///
+/// As [`damped`], and [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless `ts` is positive and finite.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal;
+/// use nalgebra::DMatrix;
+///
+/// // z = exp(s ts) for s = -1 +- 2i, ts = 0.1
+/// let (ts, s_re, s_im) = (0.1_f64, -1.0_f64, 2.0_f64);
+/// let (r, t) = ((s_re * ts).exp(), s_im * ts);
+/// let a = DMatrix::from_row_slice(2, 2, &[r * t.cos(), -r * t.sin(), r * t.sin(), r * t.cos()]);
+/// let modes = modal::damped_discrete(&a, ts)?;
+/// assert_eq!(modes.len(), 1);
+/// assert!((modes[0].natural_frequency() - 5.0_f64.sqrt()).abs() < 1e-12);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn damped_discrete(a: &DMatrix<f64>, ts: f64) -> Result<Vec<DampedMode>> {
+    check::sampling_time(ts)?;
+    let poles = eigenvalues(a)?;
+    let modes = poles.into_iter().filter_map(|z| {
+        if z.im < 0.0 {
+            return None;
+        }
+        let s = if z.norm() > 0.0 {
+            let mut s = z.ln() / ts;
+            // ln gives arg in (-pi, pi]; a real negative z yields +pi, kept positive
+            s.im = s.im.abs();
+            s
+        } else {
+            Complex::new(f64::NEG_INFINITY, 0.0)
+        };
+        Some(DampedMode { eigenvalue: z, s })
+    });
+    Ok(collect(modes))
+}
+
+/// Modes of a state-space system: [`damped`] for a continuous one,
+/// [`damped_discrete`] with its sampling time for a discrete one.
+///
+/// # Errors
+///
+/// As [`damped`] and [`damped_discrete`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{StateSpace, modal};
+/// use nalgebra::DMatrix;
+///
+/// let sys = StateSpace::new_discrete(
+///     DMatrix::from_element(1, 1, -0.5),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::zeros(1, 1),
+///     0.01,
+/// )?;
+/// let modes = modal::damped_system(&sys)?;
+/// // z = -0.5 oscillates at the Nyquist frequency pi / ts
+/// assert!((modes[0].continuous_eigenvalue().im - std::f64::consts::PI / 0.01).abs() < 1e-9);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn damped_system(sys: &StateSpace) -> Result<Vec<DampedMode>> {
+    match sys.ts {
+        Some(ts) => damped_discrete(&sys.a, ts),
+        None => damped(&sys.a),
+    }
+}

@@ -1,0 +1,15 @@
+//! Modal analysis: undamped modes of `M q'' + K q = 0` and damped modes
+//! (eigenvalues with natural frequency and damping ratio) of a state matrix.
+//!
+//! * [`undamped`] / [`undamped_model`]: Cholesky `M = L L'`, symmetric
+//!   eigenproblem of `L^-1 K L^-T`, mass-normalized shapes, kinetic-energy
+//!   shares of the coordinates ([`UndampedModes`]).
+//! * [`damped`], [`damped_discrete`], [`damped_system`]: eigenvalues from the
+//!   real Schur form, reported like MATLAB's `damp` ([`DampedMode`]).
+
+mod damped;
+mod eigen;
+mod undamped;
+
+pub use damped::{DampedMode, damped, damped_discrete, damped_system};
+pub use undamped::{RIGID_BODY_TOLERANCE, UndampedModes, undamped, undamped_model};

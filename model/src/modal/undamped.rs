@@ -1,0 +1,601 @@
+//! Undamped modes of `M q'' + K q = 0`.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn};
+
+use super::eigen::{self, Backend};
+
+use crate::realization::checked::{self, cholesky_spd};
+use crate::{Error, Result, SecondOrderModel, check};
+
+/// Relative tolerance for rigid-body modes.
+///
+/// With `tol = max(RIGID_BODY_TOLERANCE, 8 n eps) * max|omega^2|` (`n` the
+/// number of coordinates, `eps` the machine epsilon), an eigenvalue `omega^2`
+/// of `M^-1 K` with `|omega^2| <= tol` is a rigid-body mode, reported as
+/// exactly 0 Hz: rounding leaves such eigenvalues at a few `eps * max|omega^2|`,
+/// of either sign. A genuine mode is therefore resolved down to
+/// `1e-6 * max(omega)`. An eigenvalue below `-tol` means `K` is indefinite
+/// (an unstable equilibrium) and is an error.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal::{self, RIGID_BODY_TOLERANCE};
+/// use nalgebra::DMatrix;
+///
+/// // a soft mode at 1e-7 of the stiff one: omega^2 ratio 1e-14, below the tolerance
+/// let k = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 1e-14]);
+/// assert!(1e-14 < RIGID_BODY_TOLERANCE);
+/// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
+/// assert_eq!(modes.angular_frequencies()[0], 0.0);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub const RIGID_BODY_TOLERANCE: f64 = 1e-12;
+
+/// Undamped natural frequencies and mode shapes of `M q'' + K q = 0`.
+///
+/// With `M = L L'` (Cholesky) and `L^-1 K L^-T = Z diag(omega^2) Z'`, the
+/// shapes are `phi = L^-T Z`, so that `phi' M phi = I` and
+/// `phi' K phi = diag(omega^2)`. Modes are sorted by ascending frequency.
+///
+/// **Energy shares.** The kinetic energy of mode `j` is
+/// `T_j = omega_j^2 phi_j' M phi_j / 2`; coordinate `i` takes the share
+/// `e_ij = phi_ij (M phi_j)_i`, and `sum_i e_ij = phi_j' M phi_j = 1`. For a
+/// diagonal `M` this is `m_i phi_ij^2 >= 0`; a non-diagonal `M` (a point mass
+/// on a lever arm) can give slightly negative shares to coordinates coupled
+/// only through inertia, and the column sum stays 1.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal;
+/// use nalgebra::DMatrix;
+///
+/// // two equal masses, wall - k - m - k - m (fixed-free chain)
+/// let m = DMatrix::identity(2, 2);
+/// let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
+/// let modes = modal::undamped(&m, &k)?;
+/// let w = modes.angular_frequencies();
+/// assert!((w[0] - (1.5 - 1.25_f64.sqrt()).sqrt()).abs() < 1e-12);
+/// assert_eq!(modes.dominant(1), Some(0)); // the higher mode lives in the first mass
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct UndampedModes {
+    omega: DVector<f64>,
+    shapes: DMatrix<f64>,
+    shares: DMatrix<f64>,
+    names: Option<Vec<String>>,
+}
+
+/// Undamped modes of the mass matrix `m` and stiffness matrix `k`.
+///
+/// `K` may be singular (rigid-body modes, reported as 0 Hz within
+/// [`RIGID_BODY_TOLERANCE`]) but not indefinite.
+///
+/// # Errors
+///
+/// [`Error::Shape`] with `"M"` or `"K"`, [`Error::NonFinite`],
+/// [`Error::NotSymmetric`], [`Error::NotPositiveDefinite`] with `what: "M"`
+/// for a singular or indefinite mass matrix and with `what: "K"` when an
+/// eigenvalue of `M^-1 K` is clearly negative, [`Error::NonFinite`] with
+/// `what: "M^-1 K"` when the reduced stiffness overflows (a mass tiny against
+/// its springs), [`Error::NoConvergence`] if the eigensolver stalls.
+///
+/// # Algorithm
+///
+/// Cholesky factorization of `M` (skipped for a diagonal `M`, whose root is
+/// its square root), the symmetric eigenproblem of `L^-1 K L^-T` by
+/// Householder tridiagonalization, then implicit symmetric QR (nalgebra's
+/// `SymmetricEigen`) below 128 coordinates and faer's single-threaded
+/// divide-and-conquer self-adjoint eigensolver from 128 on, where it is
+/// about 3x faster (Golub and Van Loan, *Matrix Computations*, 4th ed.,
+/// sections 8.3, 8.4 and 8.7.2 for the reduction of the symmetric-definite
+/// pencil).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{Error, modal};
+/// use nalgebra::DMatrix;
+///
+/// // a free-free pair: one rigid-body mode at 0 Hz
+/// let m = DMatrix::identity(2, 2);
+/// let k = DMatrix::from_row_slice(2, 2, &[1.0, -1.0, -1.0, 1.0]);
+/// let modes = modal::undamped(&m, &k)?;
+/// assert_eq!(modes.frequencies_hz()[0], 0.0);
+/// assert!((modes.angular_frequencies()[1] - 2.0_f64.sqrt()).abs() < 1e-12);
+///
+/// let err = modal::undamped(&m, &-k).unwrap_err();
+/// assert_eq!(err, Error::NotPositiveDefinite { what: "K" });
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn undamped(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<UndampedModes> {
+    let n = checked::mass_order(m)?;
+    checked::matrix("K", k, n, n)?;
+    check::symmetric("K", k)?;
+    let root = MassRoot::new(m, cholesky_spd("M", m)?);
+    modes(m, k, &root)
+}
+
+/// The modes of checked `M`, `K` with the factor `root` of `M`: the
+/// symmetric eigenproblem of `L^-1 K L^-T` and the shapes `L^-T Z`.
+///
+/// This is the only `O(n^3)` work besides the factorization of `M` (done
+/// once, by the caller): one eigendecomposition, and for a non-diagonal `M`
+/// two triangular solves for the reduction, one for the shapes and one
+/// product for the energy shares.
+fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>, root: &MassRoot) -> Result<UndampedModes> {
+    modes_with(m, k, root, Backend::for_order(k.nrows()))
+}
+
+/// [`modes`] with the eigensolver `backend`.
+fn modes_with(
+    m: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    root: &MassRoot,
+    backend: Backend,
+) -> Result<UndampedModes> {
+    let reduced = root.reduce(k)?;
+    let eigen = eigen::decompose(reduced, backend)?;
+    let order = ascending(&eigen.values);
+    let omega = angular_frequencies(&eigen.values, &order)?;
+    let mut shapes = eigen.vectors.select_columns(&order);
+    root.to_shapes(&mut shapes)?;
+    normalize_sign(&mut shapes);
+    let shares = root.energy_shares(m, &shapes);
+    Ok(UndampedModes {
+        omega,
+        shapes,
+        shares,
+        names: None,
+    })
+}
+
+/// Indices of `values` in ascending order.
+fn ascending(values: &DVector<f64>) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+    order
+}
+
+/// `omega_j = sqrt(lambda_j)` in the given order, rigid-body modes (see
+/// [`RIGID_BODY_TOLERANCE`]) set to exactly 0.
+///
+/// Fails with [`Error::NotPositiveDefinite`] (`what: "K"`) on an eigenvalue
+/// clearly below zero.
+fn angular_frequencies(lambda: &DVector<f64>, order: &[usize]) -> Result<DVector<f64>> {
+    let scale = lambda.amax();
+    let tolerance = RIGID_BODY_TOLERANCE.max(8.0 * lambda.len() as f64 * f64::EPSILON) * scale;
+    let mut omega = DVector::zeros(order.len());
+    for (w, &j) in omega.iter_mut().zip(order) {
+        let lambda = lambda[j];
+        if lambda < -tolerance {
+            return Err(Error::NotPositiveDefinite { what: "K" });
+        }
+        *w = if lambda <= tolerance {
+            0.0
+        } else {
+            lambda.sqrt()
+        };
+    }
+    Ok(omega)
+}
+
+/// The factor `L` of `M = L L'`, kept diagonal when `M` is (the common
+/// case of point masses on their own coordinates), so that a model with a
+/// thousand coordinates pays only for the eigensolver.
+enum MassRoot {
+    /// `L = diag(sqrt(m_i))`.
+    Diagonal(DVector<f64>),
+    /// Lower-triangular Cholesky factor.
+    Full(DMatrix<f64>),
+}
+
+impl MassRoot {
+    /// The root of `m` from its (checked) Cholesky factorization, taken over
+    /// without a copy.
+    fn new(m: &DMatrix<f64>, chol: Cholesky<f64, Dyn>) -> Self {
+        if checked::is_diagonal(m) {
+            Self::Diagonal(chol.l_dirty().diagonal())
+        } else {
+            Self::Full(chol.unpack())
+        }
+    }
+
+    /// `L^-1 K L^-T`, symmetrized.
+    ///
+    /// Fails with [`Error::NonFinite`] (`what: "M^-1 K"`) when the reduction
+    /// overflows (a tiny mass on a stiff spring): the eigensolver would not
+    /// end on it.
+    fn reduce(&self, k: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+        let mut reduced = match self {
+            Self::Diagonal(sqrt) => {
+                DMatrix::from_fn(k.nrows(), k.ncols(), |i, j| k[(i, j)] / (sqrt[i] * sqrt[j]))
+            }
+            Self::Full(l) => {
+                // L^-1 K L^-T = L^-1 (L^-1 K)' because K is symmetric; both
+                // solves run in place on one copy of K.
+                let mut x = k.clone();
+                if !l.solve_lower_triangular_mut(&mut x) {
+                    return Err(Error::NotPositiveDefinite { what: "M" });
+                }
+                x.transpose_mut();
+                if !l.solve_lower_triangular_mut(&mut x) {
+                    return Err(Error::NotPositiveDefinite { what: "M" });
+                }
+                x
+            }
+        };
+        check::finite("M^-1 K", &reduced)?;
+        symmetrize(&mut reduced);
+        Ok(reduced)
+    }
+
+    /// Turns the eigenvectors `Z` into the mode shapes `L^-T Z`, in place.
+    fn to_shapes(&self, z: &mut DMatrix<f64>) -> Result<()> {
+        match self {
+            Self::Diagonal(sqrt) => {
+                for mut column in z.column_iter_mut() {
+                    column.component_div_assign(sqrt);
+                }
+                Ok(())
+            }
+            Self::Full(l) => {
+                if l.tr_solve_lower_triangular_mut(z) {
+                    Ok(())
+                } else {
+                    Err(Error::NotPositiveDefinite { what: "M" })
+                }
+            }
+        }
+    }
+
+    /// Energy shares `e_ij = phi_ij (M phi_j)_i`.
+    fn energy_shares(&self, m: &DMatrix<f64>, shapes: &DMatrix<f64>) -> DMatrix<f64> {
+        match self {
+            Self::Diagonal(_) => DMatrix::from_fn(shapes.nrows(), shapes.ncols(), |i, j| {
+                m[(i, i)] * shapes[(i, j)].powi(2)
+            }),
+            Self::Full(_) => shapes.component_mul(&(m * shapes)),
+        }
+    }
+}
+
+/// Replaces the square matrix `x` by `(X + X') / 2` in place: rounding in
+/// the reduction leaves it a few ulps from symmetric, and the eigensolver
+/// reads only one triangle.
+fn symmetrize(x: &mut DMatrix<f64>) {
+    let n = x.nrows();
+    for j in 0..n {
+        for i in (j + 1)..n {
+            let mean = 0.5 * (x[(i, j)] + x[(j, i)]);
+            x[(i, j)] = mean;
+            x[(j, i)] = mean;
+        }
+    }
+}
+
+/// Makes the largest-magnitude entry of each shape positive, so that shapes
+/// are reproducible across platforms and comparable with other tools.
+fn normalize_sign(shapes: &mut DMatrix<f64>) {
+    for mut col in shapes.column_iter_mut() {
+        let pivot = col
+            .iter()
+            .copied()
+            .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
+        if pivot < 0.0 {
+            col.neg_mut();
+        }
+    }
+}
+
+/// Undamped modes of a second-order model, with its coordinate names attached.
+///
+/// # Errors
+///
+/// The model checks of [`SecondOrderModel::physical`](crate::SecondOrderModel::physical)
+/// (shapes, finiteness, symmetry, positive definite `M`, names), then as [`undamped`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{SecondOrderSystem, modal};
+/// use nalgebra::DMatrix;
+///
+/// let sys = SecondOrderSystem::new(
+///     DMatrix::from_row_slice(2, 2, &[100.0, 0.0, 0.0, 10.0]),
+///     DMatrix::zeros(2, 2),
+///     DMatrix::from_row_slice(2, 2, &[1e4, -1e4, -1e4, 1e5]),
+/// )?
+/// .with_coordinate_names(["body", "wheel"])?;
+/// let modes = modal::undamped_model(&sys)?;
+/// assert_eq!(modes.mode_for_name("body")?, 0);  // body bounce is the low mode
+/// assert_eq!(modes.dominant_name(1), Some("wheel"));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn undamped_model<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedModes> {
+    // The model checks factor M once; the modes reuse that factor.
+    let checked::CheckedModel {
+        m,
+        k,
+        chol,
+        coordinate_names,
+        ..
+    } = checked::CheckedModel::new(model)?;
+    let root = MassRoot::new(&m, chol);
+    let mut modes = modes(&m, &k, &root)?;
+    modes.names = Some(coordinate_names);
+    Ok(modes)
+}
+
+impl UndampedModes {
+    /// Number of modes (the number of coordinates).
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(3, 3), &DMatrix::identity(3, 3))?;
+    /// assert_eq!(modes.len(), 3);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn len(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// Whether there are no modes (never, for a checked model; for completeness).
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::identity(1, 1))?;
+    /// assert!(!modes.is_empty());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn is_empty(&self) -> bool {
+        self.omega.is_empty()
+    }
+
+    /// Natural frequencies `omega_j` in rad/s, ascending.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::from_element(1, 1, 9.0))?;
+    /// assert!((modes.angular_frequencies()[0] - 3.0).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn angular_frequencies(&self) -> &DVector<f64> {
+        &self.omega
+    }
+
+    /// Natural frequencies `omega_j / (2 pi)` in Hz, ascending.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let k = DMatrix::from_element(1, 1, (2.0 * std::f64::consts::PI * 5.0).powi(2));
+    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &k)?;
+    /// assert!((modes.frequencies_hz()[0] - 5.0).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn frequencies_hz(&self) -> DVector<f64> {
+        &self.omega / (2.0 * PI)
+    }
+
+    /// Mass-normalized mode shapes, one column per mode (`phi' M phi = I`);
+    /// the largest-magnitude entry of each column is positive.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let m = DMatrix::from_element(1, 1, 4.0);
+    /// let modes = modal::undamped(&m, &DMatrix::identity(1, 1))?;
+    /// assert!((modes.shapes()[(0, 0)] - 0.5).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn shapes(&self) -> &DMatrix<f64> {
+        &self.shapes
+    }
+
+    /// Shape of mode `mode`, or `None` past the last mode.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &DMatrix::identity(2, 2))?;
+    /// assert_eq!(modes.shape(1).map(|s| s.len()), Some(2));
+    /// assert!(modes.shape(2).is_none());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn shape(&self, mode: usize) -> Option<DVectorView<'_, f64>> {
+        (mode < self.len()).then(|| self.shapes.column(mode))
+    }
+
+    /// Kinetic-energy shares, `coordinates x modes`: `e_ij = phi_ij (M phi_j)_i`,
+    /// each column summing to 1 (see the type documentation).
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
+    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
+    /// let sum: f64 = modes.energy_shares().column(0).sum();
+    /// assert!((sum - 1.0).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn energy_shares(&self) -> &DMatrix<f64> {
+        &self.shares
+    }
+
+    /// Share of coordinate `coordinate` in the kinetic energy of mode `mode`.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &DMatrix::from_diagonal_element(2, 2, 1.0))?;
+    /// assert!(modes.energy_share(5, 0).is_none());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn energy_share(&self, coordinate: usize, mode: usize) -> Option<f64> {
+        self.shares.get((coordinate, mode)).copied()
+    }
+
+    /// The coordinate with the largest energy share in mode `mode`.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![4.0, 1.0]));
+    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
+    /// assert_eq!(modes.dominant(0), Some(1)); // the soft coordinate has the low mode
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn dominant(&self, mode: usize) -> Option<usize> {
+        (mode < self.len()).then(|| self.shares.column(mode).imax())
+    }
+
+    /// Name of [`dominant`](Self::dominant) coordinate, when the modes came from a model.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::identity(1, 1))?;
+    /// assert_eq!(modes.dominant_name(0), None); // no names from bare matrices
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn dominant_name(&self, mode: usize) -> Option<&str> {
+        let names = self.names.as_ref()?;
+        names.get(self.dominant(mode)?).map(String::as_str)
+    }
+
+    /// The mode in which coordinate `coordinate` takes its largest energy
+    /// share: how to find "the chassis bounce mode". Ties go to the lower mode.
+    ///
+    /// ```
+    /// # use lumped_model::modal; use nalgebra::DMatrix;
+    /// let k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![4.0, 1.0]));
+    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
+    /// assert_eq!(modes.mode_for(0), Some(1));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn mode_for(&self, coordinate: usize) -> Option<usize> {
+        (coordinate < self.shares.nrows()).then(|| self.shares.row(coordinate).transpose().imax())
+    }
+
+    /// [`mode_for`](Self::mode_for) by coordinate name.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownName`] with `kind: "coordinate"` when no coordinate has
+    /// that name (always, for modes computed from bare matrices).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
+    ///     .with_coordinate_names(["y"])?;
+    /// let modes = modal::undamped_model(&sys)?;
+    /// assert_eq!(modes.mode_for_name("y")?, 0);
+    /// assert!(modes.mode_for_name("theta").is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn mode_for_name(&self, coordinate: &str) -> Result<usize> {
+        self.coordinate_index(coordinate)
+            .and_then(|i| self.mode_for(i))
+            .ok_or_else(|| Error::UnknownName {
+                kind: "coordinate",
+                name: coordinate.to_owned(),
+            })
+    }
+
+    /// Coordinate names, when the modes came from a model.
+    ///
+    /// ```
+    /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
+    /// let modes = modal::undamped_model(&sys)?;
+    /// assert_eq!(modes.coordinate_names(), Some(&["q0".to_owned()][..]));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn coordinate_names(&self) -> Option<&[String]> {
+        self.names.as_deref()
+    }
+
+    fn coordinate_index(&self, name: &str) -> Option<usize> {
+        self.names.as_ref()?.iter().position(|n| n == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use approx::assert_relative_eq;
+    use nalgebra::DMatrix;
+
+    use super::*;
+
+    /// A deterministic SPD matrix: the diagonal `diagonal(i)` plus small
+    /// pseudo-random couplings `G G' / n` (eigenvalues below about 0.35).
+    fn spd(n: usize, seed: u64, diagonal: impl Fn(usize) -> f64) -> DMatrix<f64> {
+        let mut state = seed;
+        let mut next = move || {
+            // 64-bit LCG (Knuth's MMIX constants), top 53 bits to [-0.5, 0.5)
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let g = DMatrix::from_fn(n, n, |_, _| next());
+        let mut a = &g * g.transpose() / n as f64;
+        for i in 0..n {
+            a[(i, i)] += diagonal(i);
+        }
+        symmetrize(&mut a);
+        a
+    }
+
+    fn assert_backends_agree(m: &DMatrix<f64>, k: &DMatrix<f64>) {
+        let n = k.nrows();
+        assert!(n >= eigen::FAER_MIN_ORDER);
+        let root = MassRoot::new(m, cholesky_spd("M", m).unwrap());
+        let small = modes_with(m, k, &root, Backend::Nalgebra).unwrap();
+        let large = modes_with(m, k, &root, Backend::Faer).unwrap();
+        // the default choice at this order is faer
+        assert_eq!(modes(m, k, &root).unwrap(), large);
+        assert_relative_eq!(
+            small.angular_frequencies().clone(),
+            large.angular_frequencies().clone(),
+            max_relative = 1e-10
+        );
+        let scale = large.shapes().amax();
+        for j in 0..n {
+            let (a, b) = (small.shapes().column(j), large.shapes().column(j));
+            let sign = a.dot(&b).signum();
+            let gap = (a - b * sign).amax();
+            assert!(gap < 1e-10 * scale, "mode {j}: shapes differ by {gap:e}");
+        }
+    }
+
+    #[test]
+    fn faer_and_nalgebra_agree_with_a_coupled_mass_matrix() {
+        // K's diagonal grows by 10 per coordinate against M's constant one:
+        // well separated eigenvalues, so the shapes are defined up to sign
+        let n = eigen::FAER_MIN_ORDER + 8;
+        let m = spd(n, 7, |_| 1.0);
+        let k = spd(n, 11, |i| 10.0 * (1.0 + i as f64));
+        assert_backends_agree(&m, &k);
+    }
+
+    #[test]
+    fn faer_and_nalgebra_agree_with_a_diagonal_mass_matrix() {
+        let n = eigen::FAER_MIN_ORDER;
+        let m = DMatrix::from_fn(
+            n,
+            n,
+            |i, j| if i == j { 1.0 + 1e-3 * i as f64 } else { 0.0 },
+        );
+        assert_backends_agree(&m, &spd(n, 3, |i| 4.0 * (1.0 + i as f64)));
+    }
+
+    #[test]
+    fn nalgebra_stays_below_the_threshold() {
+        assert_eq!(
+            Backend::for_order(eigen::FAER_MIN_ORDER - 1),
+            Backend::Nalgebra
+        );
+        assert_eq!(Backend::for_order(eigen::FAER_MIN_ORDER), Backend::Faer);
+    }
+}
