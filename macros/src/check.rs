@@ -1,0 +1,416 @@
+//! From the syntax tree to the checked [`Model`]: sections, names, families,
+//! loops, elements and the structural checks (every coordinate connected and
+//! with inertia, every input used). All errors of a declaration are collected
+//! and returned together.
+//!
+//! This file holds the entry point, the sections and the declarations
+//! (parameters, coordinates, inputs); `elements`, `outputs` and `structure`
+//! (connectivity, inertia, used inputs, parameter roles) are submodules
+//! extending the same `Checker`.
+
+use std::collections::{BTreeSet, HashMap};
+
+use quote::ToTokens;
+use syn::{Expr, Ident, Lit};
+
+use crate::lower::{Entity, Errors, LabelTarget, Lin, Lowerer, OVERFLOW, Place, Scope};
+use crate::model::{
+    Declared, Element, ElementKind, Linear, Model, Output, Param, ParamValue, Role, Signal, Var,
+};
+use crate::parse::{self, Connection, DofKind, ElementItem, InputKind, ModelDecl, Section};
+use crate::symbolic::{Overflow, Poly, Rational, Symbol};
+
+/// Upper bound on family sizes and on the iterations of one loop, to keep expansion bounded.
+const MAX_MEMBERS: i64 = 100_000;
+
+/// Upper bound on the iterations of all loops of one model together: nested
+/// loops multiply, and each bound alone does not stop that.
+const MAX_ITERATIONS: u64 = 1_000_000;
+
+/// Checks one declaration.
+pub fn check(decl: &ModelDecl) -> syn::Result<Model> {
+    let mut cx = Checker::default();
+    let sections = cx.sections(decl);
+    for p in sections.params.iter().copied() {
+        cx.param(p);
+    }
+    let mut dof_mass = Vec::new();
+    for d in sections.dofs.iter().copied() {
+        cx.dof(d, &mut dof_mass);
+    }
+    for i in sections.inputs.iter().copied() {
+        cx.input(i);
+    }
+    cx.declare_outputs(&sections.outputs, &mut HashMap::new(), &[]);
+    for item in &sections.elements {
+        cx.items(std::slice::from_ref(*item));
+    }
+    // connectivity and inertia are only meaningful once every element is understood
+    if cx.errors.count() == 0 {
+        cx.structure(&dof_mass);
+    }
+    let mut outputs = Vec::new();
+    cx.output_items(&sections.outputs, &mut outputs, &mut BTreeSet::new());
+    cx.assign_roles(&dof_mass, &outputs);
+    let Checker {
+        errors,
+        params,
+        coords,
+        disp_inputs,
+        force_inputs,
+        elements,
+        declared,
+        ..
+    } = cx;
+    errors.finish()?;
+    Ok(Model {
+        attrs: decl.attrs.clone(),
+        vis: decl.vis.clone(),
+        name: decl.name.clone(),
+        params,
+        coords,
+        dof_mass,
+        disp_inputs,
+        force_inputs,
+        elements,
+        outputs,
+        declared,
+    })
+}
+
+#[derive(Default)]
+struct Sections<'a> {
+    params: Vec<&'a parse::ParamDecl>,
+    dofs: Vec<&'a parse::DofDecl>,
+    inputs: Vec<&'a parse::InputDecl>,
+    elements: Vec<&'a ElementItem>,
+    outputs: Vec<&'a parse::OutputItem>,
+}
+
+#[derive(Default)]
+struct Checker {
+    errors: Errors,
+    scope: Scope,
+    params: Vec<Param>,
+    coords: Vec<Var>,
+    disp_inputs: Vec<Var>,
+    force_inputs: Vec<Var>,
+    elements: Vec<Element>,
+    /// Loop iterations run so far, against [`MAX_ITERATIONS`].
+    iterations: u64,
+    declared: Vec<Declared>,
+}
+
+/// The text of the doc comments among `attrs`, joined into one line.
+fn doc_text(attrs: &[syn::Attribute]) -> String {
+    let lines: Vec<String> = attrs
+        .iter()
+        .filter(|a| a.path().is_ident("doc"))
+        .filter_map(|a| match &a.meta {
+            syn::Meta::NameValue(nv) => match &nv.value {
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Str(s), ..
+                }) => Some(s.value().trim().to_string()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .collect();
+    lines.join(" ").trim().to_string()
+}
+
+fn family_names(name: &Ident, len: Option<usize>) -> Vec<String> {
+    match len {
+        None => vec![name.to_string()],
+        Some(n) => (0..n).map(|i| format!("{name}[{i}]")).collect(),
+    }
+}
+
+impl Checker {
+    fn lowerer(&mut self, place: Place, what: String) -> Lowerer<'_> {
+        Lowerer {
+            scope: &self.scope,
+            place,
+            what,
+            errors: &mut self.errors,
+        }
+    }
+
+    fn sections<'a>(&mut self, decl: &'a ModelDecl) -> Sections<'a> {
+        let mut out = Sections::default();
+        let mut seen: HashMap<&'static str, ()> = HashMap::new();
+        for section in &decl.sections {
+            match section {
+                Section::Params(_, v) => out.params.extend(v),
+                Section::Dofs(_, v) => out.dofs.extend(v),
+                Section::Inputs(_, v) => out.inputs.extend(v),
+                Section::Elements(_, v) => out.elements.extend(v),
+                Section::Outputs(_, v) => out.outputs.extend(v),
+            }
+            let (name, span) = section.keyword();
+            if seen.insert(name, ()).is_some() {
+                self.errors.at_span(
+                    span,
+                    format!("duplicate section `{name}`: merge the two into one"),
+                );
+            }
+        }
+        if decl.sections.is_empty() {
+            self.errors.at(
+                &decl.name,
+                format!(
+                    "model `{}` is empty: declare at least `dofs` and `elements`",
+                    decl.name
+                ),
+            );
+            return out;
+        }
+        for required in ["dofs", "elements"] {
+            if !seen.contains_key(required) {
+                self.errors.at(
+                    &decl.name,
+                    format!("model `{}`: missing section `{required}`", decl.name),
+                );
+            }
+        }
+        if seen.contains_key("dofs") && out.dofs.is_empty() {
+            self.errors.at(
+                &decl.name,
+                format!("model `{}` has no coordinates", decl.name),
+            );
+        }
+        out
+    }
+
+    fn declare(&mut self, name: &Ident, entity: Entity) -> bool {
+        let key = name.to_string();
+        if let Some(previous) = self.scope.names.get(&key) {
+            let previous = previous.describe();
+            self.errors.at(
+                name,
+                format!("duplicate name `{key}`: already declared as {previous}"),
+            );
+            return false;
+        }
+        self.scope.names.insert(key, entity);
+        true
+    }
+
+    /// The value of a default, or the message for why it has none; `expected`
+    /// says what a default may be where this one stands.
+    fn default_value(expr: &Expr, expected: &str) -> Result<f64, String> {
+        let (negative, inner) = match expr {
+            Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => (true, &*u.expr),
+            other => (false, other),
+        };
+        let value = match inner {
+            Expr::Lit(syn::ExprLit {
+                lit: Lit::Float(f), ..
+            }) => f.base10_parse::<f64>().ok(),
+            Expr::Lit(syn::ExprLit {
+                lit: Lit::Int(i), ..
+            }) => i.base10_parse::<f64>().ok(),
+            _ => None,
+        }
+        .ok_or_else(|| format!("non-numeric default, expected {expected}"))?;
+        // `1e400` parses to infinity, which has no literal to generate
+        if !value.is_finite() {
+            return Err("default out of the range of `f64`".to_string());
+        }
+        Ok(if negative { -value } else { value })
+    }
+
+    fn param(&mut self, decl: &parse::ParamDecl) {
+        let name = &decl.name;
+        let value = match &decl.value {
+            Expr::Array(arr) => {
+                let values: Vec<Result<f64, String>> = arr
+                    .elems
+                    .iter()
+                    .map(|e| Self::default_value(e, "a number"))
+                    .collect();
+                let bad = arr
+                    .elems
+                    .iter()
+                    .zip(&values)
+                    .find_map(|(e, v)| v.as_ref().err().map(|m| (e, m)));
+                if let Some((bad, message)) = bad {
+                    self.errors
+                        .at(bad, format!("parameter `{name}`: {message}"));
+                    // keep the shape so later uses are checked as array uses
+                    Some(ParamValue::Array(vec![0.0; values.len()]))
+                } else if values.is_empty() {
+                    self.errors
+                        .at(arr, format!("parameter `{name}`: empty array"));
+                    None
+                } else {
+                    Some(ParamValue::Array(values.into_iter().flatten().collect()))
+                }
+            }
+            other => match Self::default_value(other, "a number or an array of numbers") {
+                Ok(v) => Some(ParamValue::Scalar(v)),
+                Err(message) => {
+                    self.errors
+                        .at(other, format!("parameter `{name}`: {message}"));
+                    None
+                }
+            },
+        };
+        let value = value.unwrap_or(ParamValue::Scalar(0.0));
+        let len = match &value {
+            ParamValue::Scalar(_) => None,
+            ParamValue::Array(v) => Some(v.len()),
+        };
+        let index = self.params.len();
+        if self.declare(&decl.name, Entity::Param { index, len }) {
+            self.params.push(Param {
+                attrs: decl.attrs.clone(),
+                name: decl.name.clone(),
+                value,
+                role: Role::Finite,
+            });
+        }
+    }
+
+    fn family_size(&mut self, name: &Ident, family: Option<&Expr>) -> Option<Option<usize>> {
+        let Some(size) = family else {
+            return Some(None);
+        };
+        let what = format!("family `{name}`");
+        let n = self.lowerer(Place::Coefficient, what).integer(size)?;
+        if !(1..=MAX_MEMBERS).contains(&n) {
+            self.errors.at(
+                size,
+                format!("family `{name}`: size must be between 1 and {MAX_MEMBERS}"),
+            );
+            return None;
+        }
+        usize::try_from(n).ok().map(Some)
+    }
+
+    fn dof(&mut self, decl: &parse::DofDecl, dof_mass: &mut Vec<Option<Poly>>) {
+        let Some(len) = self.family_size(&decl.name, decl.family.as_ref()) else {
+            return;
+        };
+        let first = self.coords.len();
+        if !self.declare(&decl.name, Entity::Coord { first, len }) {
+            return;
+        }
+        let what = format!("dof `{}`", decl.name);
+        let masses: Vec<Option<Poly>> = match &decl.kind {
+            DofKind::Coordinate => vec![None; len.unwrap_or(1)],
+            DofKind::Mass(e) | DofKind::Inertia(e) => self.dof_coefficient(e, len, what),
+        };
+        self.remember("coordinate", &decl.name, len, &decl.docs);
+        for (name, mass) in family_names(&decl.name, len).into_iter().zip(masses) {
+            self.coords.push(Var {
+                name,
+                span: decl.name.span(),
+            });
+            dof_mass.push(mass);
+        }
+    }
+
+    /// The mass of each member; an array parameter of the family's length gives each its own.
+    fn dof_coefficient(&mut self, e: &Expr, len: Option<usize>, what: String) -> Vec<Option<Poly>> {
+        let members = len.unwrap_or(1);
+        if let (Some(n), Expr::Path(p)) = (len, e)
+            && let Some(ident) = p.path.get_ident()
+            && let Some(Entity::Param {
+                index,
+                len: Some(m),
+            }) = self.scope.names.get(&ident.to_string()).copied()
+        {
+            if m == n {
+                return (0..n)
+                    .map(|i| {
+                        Some(Poly::symbol(Symbol {
+                            param: index,
+                            element: Some(i),
+                        }))
+                    })
+                    .collect();
+            }
+            self.errors.at(
+                e,
+                format!("{what}: array parameter `{ident}` has length {m}, the family {n}"),
+            );
+            return vec![None; n];
+        }
+        let poly = self.coefficient(e, what);
+        vec![poly; members]
+    }
+
+    /// A coefficient: a parameter expression that must be positive.
+    fn coefficient(&mut self, e: &Expr, what: String) -> Option<Poly> {
+        let lin = self.lowerer(Place::Coefficient, what.clone()).lower(e)?;
+        let poly = lin.constant;
+        let negative = match poly.as_term() {
+            Some((_, c)) => c.is_negative(),
+            None => poly.is_zero(),
+        };
+        if negative {
+            self.errors
+                .at(e, format!("{what}: coefficient must be positive"));
+            return None;
+        }
+        Some(poly)
+    }
+
+    fn input(&mut self, decl: &parse::InputDecl) {
+        let Some(len) = self.family_size(&decl.name, decl.family.as_ref()) else {
+            return;
+        };
+        let list = match decl.kind {
+            InputKind::Displacement => &self.disp_inputs,
+            InputKind::Force => &self.force_inputs,
+        };
+        let first = list.len();
+        let entity = match decl.kind {
+            InputKind::Displacement => Entity::DispInput { first, len },
+            InputKind::Force => Entity::ForceInput { first, len },
+        };
+        if !self.declare(&decl.name, entity) {
+            return;
+        }
+        let kind = match decl.kind {
+            InputKind::Displacement => "displacement input",
+            InputKind::Force => "force input",
+        };
+        self.remember(kind, &decl.name, len, &decl.docs);
+        let list = match decl.kind {
+            InputKind::Displacement => &mut self.disp_inputs,
+            InputKind::Force => &mut self.force_inputs,
+        };
+        for name in family_names(&decl.name, len) {
+            list.push(Var {
+                name,
+                span: decl.name.span(),
+            });
+        }
+    }
+
+    fn remember(
+        &mut self,
+        kind: &'static str,
+        name: &Ident,
+        len: Option<usize>,
+        docs: &[syn::Attribute],
+    ) {
+        let name = match len {
+            Some(n) => format!("{name}[{n}]"),
+            None => name.to_string(),
+        };
+        self.declared.push(Declared {
+            kind,
+            name,
+            doc: doc_text(docs),
+        });
+    }
+}
+
+mod elements;
+mod outputs;
+mod structure;
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,228 @@
+//! Unit tests of the checks on `parse_quote!` declarations.
+
+use super::*;
+use syn::parse_quote;
+
+fn errors(decl: ModelDecl) -> Vec<String> {
+    match check(&decl) {
+        Ok(_) => Vec::new(),
+        Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
+    }
+}
+
+#[test]
+fn a_valid_model_checks() {
+    let decl: ModelDecl = parse_quote! {
+        struct Lever {
+            params { m: 1.0, j: 2.0, k: 3.0, l: [0.5, -0.5], xp: 0.0 }
+            dofs { y: mass(m), theta: inertia(j), z[2]: mass(m) }
+            inputs { w[2]: displacement, u: force }
+            elements {
+                for i in 0..2 { tyre[i]: spring(k) between y + l[i]*theta, z[i]; spring(k) between z[i], w[i]; }
+                force(u) on y + xp*theta;
+            }
+            outputs { d0: deflection(tyre[0]), f1: force(tyre[1]), a: acc(y) - vel(w[0]) }
+        }
+    };
+    let model = check(&decl).map_err(|e| e.to_string());
+    let model = model.as_ref().map_err(String::as_str);
+    assert!(model.is_ok(), "{model:?}", model = model.err());
+    let model = model.ok().into_iter().next();
+    let Some(model) = model else { return };
+    assert_eq!(model.n(), 4);
+    assert_eq!(model.coords[3].name, "z[1]");
+    assert_eq!(model.elements.len(), 5);
+    assert_eq!(model.params[0].role, Role::Positive);
+    assert_eq!(model.params[3].role, Role::Finite);
+    assert_eq!(model.params[4].role, Role::Finite);
+    let decl: ModelDecl = parse_quote! {
+        struct Ratio {
+            params { m: 1.0, k: 1.0, a: 2.0, b: 0.5 }
+            dofs { y: mass(m), theta: inertia(m) }
+            elements { spring(k) on y; spring(k/b) on y + theta*a/b; }
+        }
+    };
+    let roles: Vec<Role> = check(&decl)
+        .map(|m| m.params.iter().map(|p| p.role).collect())
+        .unwrap_or_default();
+    // `b` divides a stiffness (positive wins), `a` is a plain lever arm
+    assert_eq!(
+        roles,
+        [Role::Positive, Role::Positive, Role::Finite, Role::Positive]
+    );
+    let decl: ModelDecl = parse_quote! {
+        struct Ratio {
+            params { m: 1.0, k: 1.0, a: 2.0, b: 0.5 }
+            dofs { y: mass(m), theta: inertia(m) }
+            elements { spring(k) on y; spring(k) on y + theta*a/b; }
+        }
+    };
+    let roles: Vec<Role> = check(&decl)
+        .map(|m| m.params.iter().map(|p| p.role).collect())
+        .unwrap_or_default();
+    assert_eq!(
+        roles,
+        [Role::Positive, Role::Positive, Role::Finite, Role::NonZero]
+    );
+}
+
+#[test]
+fn all_errors_are_reported_at_once() {
+    let errs = errors(parse_quote! {
+        struct Bad {
+            params { m: 1.0, k: "stiff", m: 2.0 }
+            dofs { x: mass(m), y: mass(q) }
+            inputs { w: displacement, u: force }
+            elements {
+                spring(k9) between x, y;
+                spring(m) between x, x;
+                damper(m) between x*y, w;
+                force(w) on x;
+            }
+        }
+    });
+    let expect = [
+        "non-numeric default",
+        "duplicate name `m`",
+        "unknown parameter `q`",
+        "unknown parameter `k9`",
+        "its two ports are the same",
+        "nonlinear term",
+        "`w` is a displacement input",
+    ];
+    for e in expect {
+        assert!(
+            errs.iter().any(|m| m.contains(e)),
+            "missing {e:?} in {errs:#?}"
+        );
+    }
+    // no follow-up noise about connectivity after elements failed
+    assert!(
+        !errs.iter().any(|m| m.contains("not connected")),
+        "{errs:#?}"
+    );
+}
+
+#[test]
+fn structural_errors() {
+    let errs = errors(parse_quote! {
+        struct Loose {
+            params { m: 1.0, k: 1.0 }
+            dofs { x: mass(m), free: mass(m), ghost: coordinate }
+            inputs { w: displacement }
+            elements { spring(k) between x, ghost; spring(k) on x; }
+        }
+    });
+    assert!(
+        errs.iter().any(|m| m.contains("`free` is not connected")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter().any(|m| m.contains("`ghost` has no inertia")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter().any(|m| m.contains("input `w` is not used")),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn index_and_loop_errors() {
+    let errs = errors(parse_quote! {
+        struct Idx {
+            params { m: 1.0, k: 1.0, l: [1.0, 2.0] }
+            dofs { x[3]: mass(m), y: mass(m) }
+            elements {
+                for i in 0..3 { spring(k) between x[i], x[i + 1]; }
+                spring(k) between y[0], x[0];
+                spring(k) between x, y;
+                spring(k) between y + l*x[0], x[1];
+                for j in 3..3 { spring(k) on y; }
+            }
+        }
+    });
+    for e in [
+        "index 3 out of range for `x` of length 3 (at i = 2)",
+        "`y` is not an array or a family",
+        "family `x` used without an index",
+        "array parameter `l` used without an index",
+        "loop bounds: empty range",
+    ] {
+        assert!(
+            errs.iter().any(|m| m.contains(e)),
+            "missing {e:?} in {errs:#?}"
+        );
+    }
+    // the loop error is reported once, not once per iteration
+    assert_eq!(
+        errs.iter().filter(|m| m.contains("out of range")).count(),
+        1
+    );
+}
+
+#[test]
+fn output_loops_and_docs() {
+    let decl: ModelDecl = parse_quote! {
+        struct Track {
+            params { m: 1.0, k: 1.0 }
+            dofs {
+                /// Road wheels
+                wheel[3]: mass(m),
+            }
+            inputs { a[3]: displacement }
+            elements { for i in 0..3 { tyre[i]: spring(k) between wheel[i], a[i]; } }
+            outputs {
+                /// Tyre forces
+                for i in 0..3 { tyre_force[i]: force(tyre[i]), }
+                first: wheel[0]
+            }
+        }
+    };
+    let model = check(&decl).map_err(|e| e.to_string());
+    let Ok(model) = model else {
+        panic!("{:?}", model.err())
+    };
+    let names: Vec<&str> = model.outputs.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["tyre_force[0]", "tyre_force[1]", "tyre_force[2]", "first"]
+    );
+    assert_eq!(model.declared[0].name, "wheel[3]");
+    assert_eq!(model.declared[0].doc, "Road wheels");
+    let errs = errors(parse_quote! {
+        struct Dup {
+            params { m: 1.0, k: 1.0 }
+            dofs { x: mass(m) }
+            elements { spring(k) on x; }
+            outputs { y[0]: x, y[0]: x, z: x, z: x }
+        }
+    });
+    assert!(
+        errs.iter().any(|m| m.contains("duplicate output `y[0]`")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter().any(|m| m.contains("duplicate output `z`")),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn sections_are_checked() {
+    let errs = errors(parse_quote! { struct Empty {} });
+    assert!(errs.iter().any(|m| m.contains("is empty")), "{errs:?}");
+    let errs = errors(parse_quote! {
+        struct Twice { params { m: 1.0 } params { k: 1.0 } dofs { x: mass(m) } }
+    });
+    assert!(
+        errs.iter()
+            .any(|m| m.contains("duplicate section `params`")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter()
+            .any(|m| m.contains("missing section `elements`")),
+        "{errs:?}"
+    );
+}

@@ -1,0 +1,361 @@
+//! Rendering of the symbolic matrices and the equations of motion, in plain
+//! text (for rustdoc and `equations()`) and in LaTeX (`equations_latex()`).
+
+use std::fmt::Write;
+
+use crate::assemble::{Matrices, Sparse};
+use crate::model::Model;
+use crate::symbolic::{Poly, Rational, Symbol};
+
+/// Models up to this many coordinates get dense matrices in their docs.
+const DENSE_DOC_LIMIT: usize = 12;
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Style {
+    Text,
+    Latex,
+}
+
+fn latex_name(name: &str) -> String {
+    // `x[3]` -> `\mathit{x}_{3}`
+    let (base, index) = match name.split_once('[') {
+        Some((b, rest)) => (b, Some(rest.trim_end_matches(']'))),
+        None => (name, None),
+    };
+    let base = format!("\\mathit{{{}}}", base.replace('_', "\\_"));
+    match index {
+        Some(i) => format!("{base}_{{{i}}}"),
+        None => base,
+    }
+}
+
+fn symbol(model: &Model, s: Symbol, style: Style) -> String {
+    let name = model.symbol_name(s);
+    match style {
+        Style::Text => name,
+        Style::Latex => latex_name(&name),
+    }
+}
+
+/// One term without its sign: `2*k*l1^2/3`.
+fn term(model: &Model, mono: &[(Symbol, i32)], c: Rational, style: Style) -> String {
+    let c = c.abs();
+    let power = |s: Symbol, p: i32| {
+        let name = symbol(model, s, style);
+        match (p.unsigned_abs(), style) {
+            (1, _) => name,
+            (q, Style::Text) => format!("{name}^{q}"),
+            (q, Style::Latex) => format!("{name}^{{{q}}}"),
+        }
+    };
+    let up: Vec<String> = mono
+        .iter()
+        .filter(|(_, p)| *p > 0)
+        .map(|(s, p)| power(*s, *p))
+        .collect();
+    let down: Vec<String> = mono
+        .iter()
+        .filter(|(_, p)| *p < 0)
+        .map(|(s, p)| power(*s, *p))
+        .collect();
+    let mut num = Vec::new();
+    if c.num() != 1 || up.is_empty() {
+        num.push(c.num().to_string());
+    }
+    num.extend(up);
+    let mut den = Vec::new();
+    if c.den() != 1 {
+        den.push(c.den().to_string());
+    }
+    den.extend(down);
+    match style {
+        Style::Text => {
+            let mut out = num.join("*");
+            for d in den {
+                out.push('/');
+                out.push_str(&d);
+            }
+            out
+        }
+        Style::Latex if den.is_empty() => num.join(" "),
+        Style::Latex => format!("\\frac{{{}}}{{{}}}", num.join(" "), den.join(" ")),
+    }
+}
+
+/// A polynomial with its sign: `ks + kus`, `-ks`.
+fn poly(model: &Model, p: &Poly, style: Style) -> String {
+    let mut out = String::new();
+    for (i, (mono, c)) in p.terms().enumerate() {
+        let t = term(model, mono, c, style);
+        match (i, c.is_negative()) {
+            (0, false) => out.push_str(&t),
+            (0, true) => write!(out, "-{t}").unwrap_or_default(),
+            (_, false) => write!(out, " + {t}").unwrap_or_default(),
+            (_, true) => write!(out, " - {t}").unwrap_or_default(),
+        }
+    }
+    if out.is_empty() { "0".into() } else { out }
+}
+
+/// `coef*var` appended to a sum, merging the sign of a single-term coefficient.
+fn push_product(out: &mut String, model: &Model, coef: &Poly, var: &str, style: Style) {
+    let single = coef.as_term();
+    let negative = single.is_some_and(|(_, c)| c.is_negative());
+    let magnitude = if negative {
+        poly(model, &coef.neg(), style)
+    } else {
+        poly(model, coef, style)
+    };
+    let factor = match (single.is_some(), magnitude.as_str()) {
+        (true, "1") => String::new(),
+        (true, _) => magnitude,
+        (false, _) => format!("({magnitude})"),
+    };
+    let joiner = match (style, factor.is_empty()) {
+        (_, true) => "",
+        (Style::Text, false) => "*",
+        (Style::Latex, false) => "\\,",
+    };
+    let sign = match (out.is_empty(), negative) {
+        (true, false) => "",
+        (true, true) => "-",
+        (false, false) => " + ",
+        (false, true) => " - ",
+    };
+    write!(out, "{sign}{factor}{joiner}{var}").unwrap_or_default();
+}
+
+fn var(name: &str, dots: usize, style: Style) -> String {
+    match style {
+        Style::Text => format!("{name}{}", "'".repeat(dots)),
+        Style::Latex => {
+            let n = latex_name(name);
+            match dots {
+                0 => n,
+                1 => format!("\\dot{{{n}}}"),
+                _ => format!("\\ddot{{{n}}}"),
+            }
+        }
+    }
+}
+
+/// One block of a row of the equations: a matrix, the names of its columns,
+/// the derivative order of the variable and whether the block is negated.
+struct Block<'a> {
+    m: &'a Sparse,
+    names: &'a [String],
+    dots: usize,
+    negate: bool,
+}
+
+fn row_terms(out: &mut String, model: &Model, row: usize, b: Block<'_>, style: Style) {
+    let Block {
+        m,
+        names,
+        dots,
+        negate,
+    } = b;
+    for ((_, j), p) in m.entries.range((row, 0)..(row + 1, 0)) {
+        let p = if negate { p.neg() } else { p.clone() };
+        let name = names.get(*j).map(String::as_str).unwrap_or_default();
+        push_product(out, model, &p, &var(name, dots, style), style);
+    }
+}
+
+fn names(vars: &[crate::model::Var]) -> Vec<String> {
+    vars.iter().map(|v| v.name.clone()).collect()
+}
+
+fn equation_rows(model: &Model, mx: &Matrices, style: Style) -> Vec<String> {
+    let (q, w, u) = (
+        names(&model.coords),
+        names(&model.disp_inputs),
+        names(&model.force_inputs),
+    );
+    (0..model.n())
+        .map(|i| {
+            let mut lhs = String::new();
+            let block = |m, names, dots, negate| Block {
+                m,
+                names,
+                dots,
+                negate,
+            };
+            row_terms(&mut lhs, model, i, block(&mx.m, &q, 2, false), style);
+            row_terms(&mut lhs, model, i, block(&mx.c, &q, 1, false), style);
+            row_terms(&mut lhs, model, i, block(&mx.k, &q, 0, false), style);
+            let mut rhs = String::new();
+            row_terms(&mut rhs, model, i, block(&mx.kw, &w, 0, true), style);
+            row_terms(&mut rhs, model, i, block(&mx.cw, &w, 1, true), style);
+            row_terms(&mut rhs, model, i, block(&mx.fu, &u, 0, false), style);
+            if rhs.is_empty() {
+                rhs.push('0');
+            }
+            match style {
+                Style::Text => format!("{lhs} = {rhs}"),
+                Style::Latex => format!("{lhs} &= {rhs}"),
+            }
+        })
+        .collect()
+}
+
+/// The equations of motion, one line per coordinate.
+pub fn equations_text(model: &Model, mx: &Matrices) -> String {
+    equation_rows(model, mx, Style::Text).join("\n")
+}
+
+/// The equations of motion as a LaTeX `aligned` environment.
+pub fn equations_latex(model: &Model, mx: &Matrices) -> String {
+    let rows = equation_rows(model, mx, Style::Latex);
+    format!(
+        "\\begin{{aligned}}\n{}\n\\end{{aligned}}",
+        rows.join(" \\\\\n")
+    )
+}
+
+fn dense(model: &Model, m: &Sparse) -> String {
+    let cells: Vec<Vec<String>> = (0..m.rows)
+        .map(|r| {
+            (0..m.cols)
+                .map(|c| {
+                    m.get(r, c)
+                        .map_or("0".into(), |p| poly(model, p, Style::Text))
+                })
+                .collect()
+        })
+        .collect();
+    let widths: Vec<usize> = (0..m.cols)
+        .map(|c| {
+            cells
+                .iter()
+                .filter_map(|row| row.get(c).map(String::len))
+                .max()
+                .unwrap_or(1)
+        })
+        .collect();
+    let mut out = String::new();
+    for row in &cells {
+        let padded: Vec<String> = row
+            .iter()
+            .zip(&widths)
+            .map(|(s, w)| format!("{s:<w$}"))
+            .collect();
+        writeln!(out, "    [ {} ]", padded.join("  ")).unwrap_or_default();
+    }
+    out
+}
+
+fn sparse(model: &Model, m: &Sparse, rows: &[String], cols: &[String]) -> String {
+    let mut out = String::new();
+    for ((r, c), p) in &m.entries {
+        let (rn, cn) = (
+            rows.get(*r).cloned().unwrap_or_default(),
+            cols.get(*c).cloned().unwrap_or_default(),
+        );
+        writeln!(out, "    ({rn}, {cn}): {}", poly(model, p, Style::Text)).unwrap_or_default();
+    }
+    if out.is_empty() {
+        out.push_str("    (all zero)\n");
+    }
+    out
+}
+
+/// The rustdoc section of a model: order of coordinates and inputs, symbolic
+/// matrices (dense for small models, nonzero entries otherwise) and the equations.
+pub fn rustdoc(model: &Model, mx: &Matrices) -> String {
+    let (q, w, u) = (
+        names(&model.coords),
+        names(&model.disp_inputs),
+        names(&model.force_inputs),
+    );
+    let mut out = String::new();
+    if !model.declared.is_empty() {
+        out.push_str(
+            "# Coordinates, inputs and outputs\n\n| kind | name | description |\n|---|---|---|\n",
+        );
+        for d in &model.declared {
+            let doc = d.doc.replace('|', "\\|");
+            writeln!(out, "| {} | `{}` | {doc} |", d.kind, d.name).unwrap_or_default();
+        }
+        out.push('\n');
+    }
+    out.push_str(
+        "# Equations of motion\n\n`M q'' + C q' + K q = -Kw w - Cw w' + Fu u`, with\n\n```text\n",
+    );
+    writeln!(out, "q = [{}]", q.join(", ")).unwrap_or_default();
+    writeln!(out, "w = [{}]", w.join(", ")).unwrap_or_default();
+    writeln!(out, "u = [{}]\n", u.join(", ")).unwrap_or_default();
+    let small = model.n() <= DENSE_DOC_LIMIT;
+    for (label, m, cols) in [
+        ("M", &mx.m, &q),
+        ("C", &mx.c, &q),
+        ("K", &mx.k, &q),
+        ("Kw", &mx.kw, &w),
+        ("Cw", &mx.cw, &w),
+        ("Fu", &mx.fu, &u),
+    ] {
+        if m.cols == 0 {
+            continue;
+        }
+        writeln!(out, "{label} =").unwrap_or_default();
+        out.push_str(&if small {
+            dense(model, m)
+        } else {
+            sparse(model, m, &q, cols)
+        });
+        out.push('\n');
+    }
+    if small {
+        out.push_str(&equations_text(model, mx));
+        out.push('\n');
+    } else {
+        out.push_str("(equations: see `equations()`)\n");
+    }
+    out.push_str("```\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use syn::parse_quote;
+
+    #[test]
+    fn crew_seat_equations() {
+        let decl: crate::parse::ModelDecl = parse_quote! {
+            struct CrewSeat {
+                params { ms: 61.0, mus: 10.0, ks: 49_340.0, kus: 90_000.0, cs: 2_475.0, cus: 400.0, l: 0.5 }
+                dofs   { u1: mass(ms), u2: mass(mus) }
+                inputs { w: displacement, u: force }
+                elements {
+                    spring(ks)  between u1, u2;   damper(cs)  between u1, u2;
+                    spring(kus) between u2, w;    damper(cus) between u2, l*w/2;
+                    force(u)    between u1, u2;
+                }
+            }
+        };
+        let model = crate::check::check(&decl).map_err(|e| e.to_string());
+        let Ok(model) = model else {
+            panic!("{model:?}", model = model.err())
+        };
+        let mx = crate::assemble::assemble(&model).unwrap_or_default();
+        let text = equations_text(&model, &mx);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "ms*u1'' + cs*u1' - cs*u2' + ks*u1 - ks*u2 = u");
+        assert_eq!(
+            lines[1],
+            "mus*u2'' - cs*u1' + (cs + cus)*u2' - ks*u1 + (ks + kus)*u2 = kus*w + cus*l/2*w' - u"
+        );
+        let latex = equations_latex(&model, &mx);
+        assert!(
+            latex.contains("\\mathit{ms}\\,\\ddot{\\mathit{u1}}"),
+            "{latex}"
+        );
+        assert!(
+            latex.contains("\\frac{\\mathit{cus} \\mathit{l}}{2}"),
+            "{latex}"
+        );
+        let doc = rustdoc(&model, &mx);
+        assert!(doc.contains("[ ms  0   ]"), "{doc}");
+    }
+}

@@ -1,0 +1,4 @@
+lumped::model! {
+    pub struct Nothing {}
+}
+fn main() {}

@@ -1,0 +1,8 @@
+lumped::model! {
+    pub struct M {
+        params { m: 1.0, j: 1.0, k: 1.0 }
+        dofs { y: mass(m), theta: inertia(j) }
+        elements { spring(k) on y; spring(k) on y*theta; }
+    }
+}
+fn main() {}

@@ -1,0 +1,8 @@
+lumped::model! {
+    pub struct M {
+        params { m: 1.0, k: 1.0 }
+        dofs { x: mass(m) }
+        elements { spring(k9) on x; }
+    }
+}
+fn main() {}
