@@ -1,7 +1,4 @@
-//! # lumped
-//!
-//! Lumped-parameter mechanical models compiled to matrices at compile time,
-//! with modal analysis, discrete models and optimal digital controllers.
+#![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -9,11 +6,23 @@ pub use lumped_macros::model;
 pub use lumped_model::*;
 pub use nalgebra;
 
+// The code `model!` generates names `::lumped::...`; this lets the crate's own models use it.
+extern crate self as lumped;
+
+pub mod models;
+
 /// Items used by the code that `model!` generates. Not part of the public API.
 #[doc(hidden)]
 pub mod __private {
     pub use lumped_model;
     pub use nalgebra;
+
+    /// A fixed-size matrix copied into a dynamically sized one.
+    pub fn dynamic<const R: usize, const C: usize>(
+        m: &nalgebra::SMatrix<f64, R, C>,
+    ) -> nalgebra::DMatrix<f64> {
+        nalgebra::DMatrix::from_column_slice(R, C, m.as_slice())
+    }
 }
 
 /// The user guide: each page is also doc-tested.

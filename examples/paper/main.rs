@@ -1,0 +1,71 @@
+//! Reproduces the seed paper ("Comfort Level Refinement of Military Tracked
+//! Vehicle Crew through Optimal Control Study") from the models of
+//! `lumped::models`: the 9-DoF vehicle-crew model (modes, chassis frequency,
+//! road bump) and the 2-DoF crew seat (zeros, the paper's pole placement,
+//! a DLQR design with integral action).
+//!
+//! Run with `cargo run --release --example paper`. Plots go to `target/paper/`.
+
+mod plots;
+mod seat;
+mod seat_report;
+mod table;
+mod vehicle;
+mod vehicle_report;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use lumped::models::{CrewSeat, VehicleCrew};
+use lumped::nalgebra::Complex;
+use table::title;
+
+/// Errors of the numerics and of the plot backend.
+pub type AnyResult<T> = std::result::Result<T, Box<dyn std::error::Error>>;
+
+fn main() -> AnyResult<()> {
+    let start = Instant::now();
+    let dir = plot_dir()?;
+    let vehicle = VehicleCrew::DEFAULT;
+    let mut written = Vec::new();
+
+    vehicle_report::print_modes(&vehicle)?;
+    written.push(vehicle_report::plot_mode_shapes(&dir, &vehicle)?);
+    vehicle_report::print_chassis_investigation()?;
+    written.extend(vehicle_report::print_bump(&dir, &vehicle)?);
+    written.extend(seat_report::print_seat(&dir, &CrewSeat::DEFAULT)?);
+
+    title("Plots");
+    for path in &written {
+        println!("  {}", path.display());
+    }
+    println!("\nDone in {:.2} s.", start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+fn plot_dir() -> AnyResult<PathBuf> {
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| PathBuf::from("target"), PathBuf::from);
+    let dir = target.join("paper");
+    std::fs::create_dir_all(&dir)?;
+    Ok(dir)
+}
+
+/// Four decimals.
+pub fn f4(v: f64) -> String {
+    format!("{v:.4}")
+}
+
+/// A complex number, real when its imaginary part vanishes.
+pub fn complex(z: &Complex<f64>) -> String {
+    if z.im.abs() < 1e-12 {
+        format!("{:.6}", z.re)
+    } else {
+        format!(
+            "{:.6} {} {:.6}i",
+            z.re,
+            if z.im < 0.0 { '-' } else { '+' },
+            z.im.abs()
+        )
+    }
+}

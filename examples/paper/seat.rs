@@ -1,0 +1,198 @@
+//! The 2-DoF crew seat: the paper's pole-placement design reproduced in its
+//! own realization and in the physical coordinates, a DLQR design with
+//! integral action, and the passive seat. Computations only.
+
+use lumped::control::{augment_integral, dlqr, place};
+use lumped::metrics::{StepInfo, StepInfoSettings};
+use lumped::models::CrewSeat;
+use lumped::nalgebra::{Complex, DMatrix};
+use lumped::simulate::{self, StepSettings};
+use lumped::{Discretization, Result, SecondOrderModel, StateSpace};
+
+/// Sampling time of the paper's controller (s).
+pub const TS: f64 = 0.0005;
+/// Height of the floor step (m).
+pub const STEP: f64 = 0.01;
+/// Length of the step records (s).
+pub const DURATION: f64 = 6.0;
+/// The two closed-loop poles the paper adds to the three plant zeros.
+pub const EXTRA_POLES: [f64; 2] = [0.9992, 0.5];
+
+/// Bryson weights of the DLQR design: largest acceptable travel, integral
+/// of travel and actuator force.
+pub struct Bryson {
+    pub travel: f64,
+    pub integral: f64,
+    pub force: f64,
+}
+
+/// Travel 0.2 mm (the 2 % settling band of a 0.01 m step), integral
+/// 1e-5 m s, force 5 kN.
+pub const BRYSON: Bryson = Bryson {
+    travel: 2e-4,
+    integral: 1e-5,
+    force: 5_000.0,
+};
+
+/// The paper's design as printed in Fig. 5, and the same design on the
+/// generated model.
+pub struct PaperDesign {
+    /// Zeros of the discrete plant from `u` to `U1 - U2` (paper's `z`).
+    pub zeros: Vec<Complex<f64>>,
+    /// Requested closed-loop poles: the zeros, 0.9992 and 0.5.
+    pub poles: Vec<Complex<f64>>,
+    /// Gain in the paper's realization (paper's `K`).
+    pub gain_tutorial: DMatrix<f64>,
+    /// `K_t T`: the same gain on `[U1, U2, v1, v2, xi]`.
+    pub gain_transformed: DMatrix<f64>,
+    /// The gain placed directly on the generated model.
+    pub gain_direct: DMatrix<f64>,
+    /// Closed-loop poles with `gain_direct` on the generated model.
+    pub closed_loop: Vec<Complex<f64>>,
+    /// Zeros of the generated model's discrete `u -> U1 - U2`.
+    pub zeros_generated: Vec<Complex<f64>>,
+    /// Largest `|T^-1 A_t T - A|` entry (continuous), a check of `T`.
+    pub similarity_residual: f64,
+}
+
+fn sorted(mut v: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
+    v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    v
+}
+
+/// The generated seat model, discrete at `TS`, inputs `[w, u]`, output travel.
+fn generated_discrete(seat: &CrewSeat) -> Result<StateSpace> {
+    seat.proper()?
+        .select(&[0, 1], &[0])?
+        .discretize(TS, Discretization::Zoh)
+}
+
+/// Force-input column (index `input`) of an augmented system's `B`.
+fn force_column(sys: &StateSpace, input: usize) -> DMatrix<f64> {
+    sys.b.columns(input, 1).into_owned()
+}
+
+/// Reproduces Fig. 5 and moves the design onto the generated model.
+pub fn paper_design(seat: &CrewSeat) -> Result<PaperDesign> {
+    let tutorial = seat
+        .tutorial_realization()?
+        .discretize(TS, Discretization::Zoh)?;
+    let zeros = sorted(tutorial.select(&[0], &[0])?.zeros()?);
+    let mut poles = zeros.clone();
+    poles.extend(EXTRA_POLES.iter().map(|&p| Complex::new(p, 0.0)));
+    let aug_t = augment_integral(&tutorial, &[0])?;
+    let gain_tutorial = place(&aug_t.a, &force_column(&aug_t, 0), &poles)?;
+
+    let t = seat.tutorial_coordinates();
+    let mut gain_transformed = DMatrix::zeros(1, 5);
+    gain_transformed
+        .columns_mut(0, 4)
+        .copy_from(&(gain_tutorial.columns(0, 4) * &t));
+    gain_transformed[(0, 4)] = gain_tutorial[(0, 4)];
+
+    let generated = generated_discrete(seat)?;
+    let zeros_generated = sorted(generated.select(&[1], &[0])?.zeros()?);
+    let aug = augment_integral(&generated, &[0])?;
+    let gain_direct = place(&aug.a, &force_column(&aug, 1), &poles)?;
+    let closed_loop = sorted(
+        StateSpace::new_discrete(
+            &aug.a - force_column(&aug, 1) * &gain_direct,
+            force_column(&aug, 0),
+            aug.c.clone(),
+            DMatrix::zeros(aug.n_outputs(), 1),
+            TS,
+        )?
+        .poles()?,
+    );
+
+    let a_t = seat.tutorial_realization()?.a;
+    let a_p = seat.proper()?.a;
+    let similarity_residual = (&a_t * &t - &t * &a_p).abs().max();
+    Ok(PaperDesign {
+        zeros,
+        poles,
+        gain_tutorial,
+        gain_transformed,
+        gain_direct,
+        closed_loop,
+        zeros_generated,
+        similarity_residual,
+    })
+}
+
+/// DLQR gain with integral action on the generated model (Bryson weights).
+pub struct LqrDesign {
+    pub gain: DMatrix<f64>,
+    pub closed_loop: Vec<Complex<f64>>,
+    pub residual: f64,
+}
+
+/// `Q = c'c / travel^2 + e5 e5' / integral^2`, `R = 1 / force^2` on
+/// `[U1, U2, v1, v2, xi]`.
+pub fn lqr_design(seat: &CrewSeat, weights: &Bryson) -> Result<LqrDesign> {
+    let aug = augment_integral(&generated_discrete(seat)?, &[0])?;
+    let c = DMatrix::from_row_slice(1, 5, &[1.0, -1.0, 0.0, 0.0, 0.0]);
+    let mut q = c.transpose() * &c / weights.travel.powi(2);
+    q[(4, 4)] += weights.integral.powi(-2);
+    let r = DMatrix::from_element(1, 1, weights.force.powi(-2));
+    let lqr = dlqr(&aug.a, &force_column(&aug, 1), &q, &r)?;
+    Ok(LqrDesign {
+        gain: lqr.gain().clone(),
+        closed_loop: sorted(lqr.closed_loop_poles()),
+        residual: lqr.residual(),
+    })
+}
+
+/// A floor-step response: time, travel `U1 - U2`, actuator force, metrics.
+pub struct StepRecord {
+    pub time: Vec<f64>,
+    pub travel: Vec<f64>,
+    pub force: Vec<f64>,
+    pub info: StepInfo,
+    pub settle_5: Option<f64>,
+}
+
+impl StepRecord {
+    /// Largest `|u|` (N).
+    pub fn peak_force(&self) -> f64 {
+        self.force.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    }
+}
+
+/// Step of `STEP` in the floor under the state feedback `u = -K x` on
+/// `[U1, U2, v1, v2, xi]` (`None`: the passive seat, `u = 0`).
+pub fn floor_step(seat: &CrewSeat, gain: Option<&DMatrix<f64>>) -> Result<StepRecord> {
+    let aug = augment_integral(&generated_discrete(seat)?, &[0])?;
+    let k = gain.cloned().unwrap_or_else(|| DMatrix::zeros(1, 5));
+    let mut feedback = DMatrix::zeros(2, 5);
+    feedback.rows_mut(1, 1).copy_from(&k);
+    let closed = aug.state_feedback(&feedback)?;
+    let response = simulate::step(
+        &closed,
+        &StepSettings::new(0, DURATION).with_amplitude(STEP),
+    )?;
+    let time: Vec<f64> = response.time().iter().copied().collect();
+    let travel = response.output(0).unwrap_or_default();
+    let force: Vec<f64> = (0..response.len())
+        .map(|i| -(&k * response.states().column(i))[(0, 0)])
+        .collect();
+    let band = |b: f64| {
+        StepInfoSettings::new(STEP)
+            .with_final_value(0.0)
+            .with_band(b)
+    };
+    let info = StepInfo::new(&time, &travel, &band(0.02))?;
+    let settle_5 = StepInfo::new(&time, &travel, &band(0.05))?.settling_time();
+    Ok(StepRecord {
+        time,
+        travel,
+        force,
+        info,
+        settle_5,
+    })
+}
+
+/// The requirements of Section 5: overshoot below 5 % of the step, settling within 5 s.
+pub fn meets_requirements(record: &StepRecord) -> bool {
+    record.info.overshoot_percent() < 5.0 && record.info.settling_time().is_some_and(|t| t < 5.0)
+}
