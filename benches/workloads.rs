@@ -1,1 +1,167 @@
-fn main() {}
+//! Criterion benches of workloads W1-W5 (docs/performance.md), through the
+//! general `lumped` API and, for W1, W2 and W5, through the hand-written
+//! fixed-size baseline.
+//!
+//! ```text
+//! cargo bench --bench workloads            # all
+//! cargo bench --bench workloads -- w2      # one group
+//! ```
+
+#[allow(dead_code)] // shared with the comparison harness, which uses other parts
+mod common;
+
+#[allow(dead_code)] // result fields are kept for the caller and read only through black_box
+mod baseline;
+
+#[allow(dead_code)] // shared with the comparison harness
+mod general;
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::measurement::WallTime;
+use criterion::{
+    BenchmarkGroup, BenchmarkId, Criterion, SamplingMode, criterion_group, criterion_main,
+};
+
+/// Short settings for the millisecond-scale workloads.
+fn quick<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    group
+}
+
+fn w1(c: &mut Criterion) {
+    let mut group = quick(c, "w1_vehicle_crew_modal");
+    group.bench_function("general", |b| b.iter(|| black_box(general::w1())));
+    group.bench_function("fixed_size_baseline", |b| {
+        b.iter(|| black_box(baseline::vehicle::w1()))
+    });
+    group.finish();
+}
+
+fn w2(c: &mut Criterion) {
+    let mut group = quick(c, "w2_seat_zoh_dlqr_step");
+    group.bench_function("general", |b| b.iter(|| black_box(general::w2())));
+    group.bench_function("fixed_size_baseline", |b| {
+        b.iter(|| black_box(baseline::seat::w2()))
+    });
+    group.finish();
+
+    // The stages of W2, to show where the general path spends its time.
+    let mut group = quick(c, "w2_stages");
+    group.bench_function("general/zoh_and_augment", |b| {
+        b.iter(|| black_box(general::seat()))
+    });
+    group.bench_function("baseline/zoh_and_augment", |b| {
+        b.iter(|| black_box(baseline::seat::discretize()))
+    });
+    if let (Ok(seat), Some(fixed)) = (general::seat(), baseline::seat::discretize()) {
+        group.bench_function("general/dlqr", |b| {
+            b.iter(|| black_box(general::lqr_gain(&seat)))
+        });
+        group.bench_function("baseline/dlqr", |b| {
+            b.iter(|| black_box(baseline::seat::lqr_gain(&fixed)))
+        });
+        if let Ok(design) = general::w2() {
+            group.bench_function("general/closed_loop_step", |b| {
+                b.iter(|| black_box(general::closed_loop_step(&seat, &design.gain)))
+            });
+        }
+        if let Ok(closed) = general::w2().and_then(|d| general::closed_loop(&seat, &d.gain)) {
+            group.bench_function("general/simulate_step_only", |b| {
+                b.iter(|| black_box(general::floor_step(&closed)))
+            });
+            if let Ok(response) = general::floor_step(&closed) {
+                group.bench_function("general/step_info_only", |b| {
+                    b.iter(|| black_box(general::floor_step_info(&response)))
+                });
+            }
+        }
+        if let Some(design) = baseline::seat::w2() {
+            group.bench_function("baseline/closed_loop_step", |b| {
+                b.iter(|| black_box(baseline::seat::step(&fixed, &design.gain)))
+            });
+        }
+    }
+    group.finish();
+}
+
+fn w3(c: &mut Criterion) {
+    let mut group = quick(c, "w3_dare");
+    for n in common::DARE_SIZES {
+        let system = common::dare_system(n);
+        if n >= 100 {
+            group
+                .sample_size(10)
+                .measurement_time(Duration::from_secs(5));
+        }
+        group.bench_with_input(BenchmarkId::from_parameter(n), &system, |b, s| {
+            b.iter(|| black_box(general::w3(s)))
+        });
+    }
+    group.finish();
+}
+
+fn w4(c: &mut Criterion) {
+    let mut group = c.benchmark_group("w4_chain_undamped");
+    group.warm_up_time(Duration::from_millis(500));
+    for n in common::CHAIN_SIZES {
+        let (m, k) = common::chain_matrices(n);
+        if n >= 1000 {
+            // seconds per call: flat sampling, the minimum sample count
+            group
+                .sampling_mode(SamplingMode::Flat)
+                .sample_size(10)
+                .measurement_time(Duration::from_secs(20));
+        } else {
+            group
+                .sample_size(20)
+                .measurement_time(Duration::from_secs(3));
+        }
+        group.bench_with_input(BenchmarkId::from_parameter(n), &(m, k), |b, (m, k)| {
+            b.iter(|| black_box(general::w4(m, k)))
+        });
+    }
+    group.finish();
+}
+
+fn w5(c: &mut Criterion) {
+    let mut group = quick(c, "w5_paper_pipeline");
+    group.bench_function("general", |b| b.iter(|| black_box(general::w5())));
+    group.bench_function("fixed_size_baseline", |b| {
+        b.iter(|| black_box(baseline::seat::w5()))
+    });
+    group.finish();
+
+    // The stages W5 adds to W1 + W2.
+    let mut group = quick(c, "w5_stages");
+    if let (Ok(seat), Some(fixed)) = (general::seat(), baseline::seat::discretize()) {
+        group.bench_function("general/zeros", |b| {
+            b.iter(|| black_box(general::plant_zeros(&seat)))
+        });
+        group.bench_function("baseline/zeros", |b| {
+            b.iter(|| black_box(baseline::seat::zeros(&fixed)))
+        });
+        if let Ok(zeros) = general::plant_zeros(&seat) {
+            let poles = general::paper_poles(&zeros);
+            group.bench_function("general/place", |b| {
+                b.iter(|| black_box(general::place_gain(&seat, &poles)))
+            });
+        }
+        if let Some(zeros) = baseline::seat::zeros(&fixed) {
+            let poles = baseline::seat::paper_poles(&zeros);
+            let bu = fixed.ba.column(0).into_owned();
+            group.bench_function("baseline/place", |b| {
+                b.iter(|| black_box(baseline::seat::place(&fixed.aa, &bu, &poles)))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, w1, w2, w3, w4, w5);
+criterion_main!(benches);

@@ -1,1 +1,277 @@
-fn main() {}
+//! Rust side of the comparison harness: runs workloads W1-W5 through the
+//! general `lumped` API and W2, W5 through the fixed-size baseline, times each
+//! with the protocol of `benches/compare/workloads.py` and prints one JSON
+//! document on stdout. Run by `benches/compare/run.sh`
+//! (`cargo bench --bench compare`); see docs/performance.md.
+
+#[allow(dead_code)] // shared with the criterion benches, which use other parts
+#[path = "../common/mod.rs"]
+mod common;
+
+#[allow(dead_code)] // result fields are kept for the caller and read only through black_box
+#[path = "../baseline/mod.rs"]
+mod baseline;
+
+#[path = "../general/mod.rs"]
+mod general;
+
+use std::hint::black_box;
+use std::sync::OnceLock;
+use std::time::Instant;
+
+use common::json;
+
+/// Timing protocol shared with the Python side: one warm-up call, then calls
+/// until `BUDGET_S` seconds were spent and `MIN_REPS` calls made, or `MAX_REPS`.
+const BUDGET_S: f64 = 1.0;
+const MIN_REPS: usize = 5;
+const MAX_REPS: usize = 2000;
+
+/// Median seconds per call and the number of timed calls.
+fn median_seconds<T>(mut work: impl FnMut() -> T) -> (f64, usize) {
+    black_box(work());
+    let mut samples = Vec::with_capacity(MAX_REPS);
+    let mut spent = 0.0;
+    while samples.len() < MAX_REPS {
+        let t0 = Instant::now();
+        black_box(work());
+        let dt = t0.elapsed().as_secs_f64();
+        samples.push(dt);
+        spent += dt;
+        if spent >= BUDGET_S && samples.len() >= MIN_REPS {
+            break;
+        }
+    }
+    samples.sort_by(f64::total_cmp);
+    let n = samples.len();
+    let median = if n % 2 == 1 {
+        samples[n / 2]
+    } else {
+        0.5 * (samples[n / 2 - 1] + samples[n / 2])
+    };
+    (median, n)
+}
+
+/// One workload: its name and either a result (timed) or why it is left out.
+struct Entry {
+    name: String,
+    outcome: Result<(f64, usize, String), String>,
+}
+
+/// Time `work` and record the JSON of its checked numbers.
+fn run<T, E: std::fmt::Display>(
+    name: &str,
+    mut work: impl FnMut() -> Result<T, E>,
+    check: impl Fn(&T) -> String,
+) -> Option<Entry> {
+    if FILTER
+        .get()
+        .and_then(Option::as_deref)
+        .is_some_and(|f| !name.contains(f))
+    {
+        return None;
+    }
+    let outcome = match work() {
+        Ok(first) => {
+            let (median, reps) = median_seconds(&mut work);
+            Ok((median, reps, check(&first)))
+        }
+        Err(e) => Err(format!("failed: {e}")),
+    };
+    Some(Entry {
+        name: name.to_owned(),
+        outcome,
+    })
+}
+
+/// Substring that selects the workloads to run (all when unset).
+static FILTER: OnceLock<Option<String>> = OnceLock::new();
+
+fn entry_json(e: &Entry) -> String {
+    match &e.outcome {
+        Ok((median, reps, check)) => json::object(&[
+            ("name", json::string(&e.name)),
+            ("median_s", json::num(*median)),
+            ("reps", reps.to_string()),
+            ("check", check.clone()),
+        ]),
+        Err(why) => json::object(&[
+            ("name", json::string(&e.name)),
+            ("missing", json::string(why)),
+        ]),
+    }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a filter argument selects workloads by substring.
+    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
+    FILTER.get_or_init(|| filter);
+    let mut entries = general_entries();
+    entries.extend(baseline_entries());
+    let results: Vec<String> = entries.iter().map(entry_json).collect();
+    let versions = json::object(&[
+        ("nalgebra", json::string("0.35")),
+        (
+            "profile",
+            json::string(if cfg!(debug_assertions) {
+                "debug"
+            } else {
+                "optimized"
+            }),
+        ),
+    ]);
+    println!(
+        "{}",
+        json::object(&[
+            ("side", json::string("rust")),
+            ("versions", versions),
+            ("results", format!("[{}]", results.join(","))),
+        ])
+    );
+}
+
+fn baseline_entries() -> Vec<Entry> {
+    let none = || "fixed-size baseline: a factorization failed";
+    [
+        run(
+            "W2 baseline",
+            || baseline::seat::w2().ok_or_else(none),
+            check_design_w2,
+        ),
+        run(
+            "W5 baseline",
+            || baseline::seat::w5().ok_or_else(none),
+            check_pipeline,
+        ),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+fn check_design_w2(d: &baseline::seat::Design) -> String {
+    let m = d.metrics.to_json();
+    // the W2 check flattens the metrics next to the gain
+    let inner = m.trim_start_matches('{').trim_end_matches('}');
+    format!(
+        "{{\"gain\":{},{inner}}}",
+        json::nums(d.gain.iter().copied())
+    )
+}
+
+fn check_pipeline(p: &baseline::seat::Pipeline) -> String {
+    let mut zeros = p.zeros;
+    zeros.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    json::object(&[
+        (
+            "undamped_hz",
+            json::nums(p.modal.undamped_hz.iter().copied()),
+        ),
+        ("lqr_gain", json::nums(p.lqr.gain.iter().copied())),
+        ("lqr_step", p.lqr.metrics.to_json()),
+        ("zeros_re", json::nums(zeros.iter().map(|z| z.re))),
+        ("zeros_im", json::nums(zeros.iter().map(|z| z.im))),
+        ("place_gain", json::nums(p.place.gain.iter().copied())),
+        ("place_step", p.place.metrics.to_json()),
+    ])
+}
+
+fn general_entries() -> Vec<Entry> {
+    let mut entries: Vec<Entry> = [
+        run("W1 vehicle-crew modal", general::w1, check_modal),
+        run("W2 seat ZOH+DLQR+step", general::w2, |d| {
+            check_design_general(d, "gain", true)
+        }),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    for n in common::DARE_SIZES {
+        let system = common::dare_system(n);
+        entries.extend(run(
+            &format!("W3 DARE n={n}"),
+            || general::w3(&system),
+            |x| {
+                // row-major, as numpy's reshape(-1)
+                json::object(&[("x", json::nums(x.transpose().iter().copied()))])
+            },
+        ));
+    }
+    for n in common::CHAIN_SIZES {
+        let (m, k) = common::chain_matrices(n);
+        entries.extend(run(
+            &format!("W4 chain N={n}"),
+            || general::w4(&m, &k),
+            |modes| {
+                json::object(&[(
+                    "undamped_hz",
+                    json::nums(modes.frequencies_hz().iter().copied()),
+                )])
+            },
+        ));
+    }
+    entries.extend(run(
+        "W5 paper pipeline",
+        general::w5,
+        check_pipeline_general,
+    ));
+    entries
+}
+
+fn info_json(info: &lumped::metrics::StepInfo) -> String {
+    json::object(&[
+        ("peak", json::num(info.peak())),
+        ("peak_time", json::num(info.peak_time())),
+        ("overshoot_pct", json::num(info.overshoot_percent())),
+        (
+            "settling_time",
+            json::num(info.settling_time().unwrap_or(f64::NAN)),
+        ),
+    ])
+}
+
+fn check_design_general(d: &general::Design, key: &str, flat: bool) -> String {
+    let gain = json::nums(d.gain.iter().copied());
+    let info = info_json(&d.info);
+    if flat {
+        let inner = info.trim_start_matches('{').trim_end_matches('}');
+        format!("{{{}:{gain},{inner}}}", json::string(key))
+    } else {
+        json::object(&[(key, gain), ("step", info)])
+    }
+}
+
+fn check_modal(m: &general::Modal) -> String {
+    // damped modes ordered as the Python side: by natural frequency, then imaginary part
+    let mut modes: Vec<(f64, f64, f64)> = m
+        .damped
+        .iter()
+        .map(|d| (d.natural_frequency(), d.eigenvalue().im, d.damping_ratio()))
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    json::object(&[
+        (
+            "undamped_hz",
+            json::nums(m.undamped.frequencies_hz().iter().copied()),
+        ),
+        ("damped_wn", json::nums(modes.iter().map(|d| d.0))),
+        ("damped_zeta", json::nums(modes.iter().map(|d| d.2))),
+    ])
+}
+
+fn check_pipeline_general(p: &general::Pipeline) -> String {
+    let mut zeros = p.zeros.clone();
+    zeros.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    json::object(&[
+        (
+            "undamped_hz",
+            json::nums(p.modal.undamped.frequencies_hz().iter().copied()),
+        ),
+        ("lqr_gain", json::nums(p.lqr.gain.iter().copied())),
+        ("lqr_step", info_json(&p.lqr.info)),
+        ("zeros_re", json::nums(zeros.iter().map(|z| z.re))),
+        ("zeros_im", json::nums(zeros.iter().map(|z| z.im))),
+        ("place_gain", json::nums(p.place.gain.iter().copied())),
+        ("place_step", info_json(&p.place.info)),
+    ])
+}

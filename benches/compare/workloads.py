@@ -1,0 +1,325 @@
+"""Python side of the lumped comparison harness (python-control + SciPy).
+
+Runs workloads W1-W5 (see docs/performance.md), times each with the same
+protocol as the Rust side (benches/compare/main.rs) and prints one JSON
+document on stdout: for every workload the median wall time per call and the
+numbers that the report checks against the Rust side.
+
+Run it through benches/compare/run.sh, which builds the virtual environment.
+By hand:
+
+    python3 -m venv .venv && .venv/bin/pip install numpy scipy control
+    .venv/bin/python benches/compare/workloads.py > python.json
+
+Which routine does what:
+
+* W1  numpy matrices, scipy.linalg.eigh(K, M), numpy.linalg.eigvals(A)
+* W2  control.c2d (ZOH), control.dlqr, control.forced_response (a Python loop
+      over the 20,000 samples inside python-control)
+* W3  scipy.linalg.solve_discrete_are
+* W4  scipy.linalg.eigh(K, M) (LAPACK dsygvd through SciPy)
+* W5  W1 + W2 + control.zeros + control.place (scipy.signal.place_poles)
+"""
+
+import json
+import statistics
+import sys
+import time
+
+import numpy as np
+import scipy
+import scipy.linalg as sla
+import control
+
+import params
+
+# ---------------------------------------------------------------- timing
+
+
+def median_seconds(work, budget=params.TIME_BUDGET_S):
+    """Median wall time of `work()` with the protocol shared with Rust.
+
+    One warm-up call, then calls until `budget` seconds have been spent and at
+    least MIN_REPS calls were made, or MAX_REPS calls were made.
+    """
+    work()
+    samples = []
+    spent = 0.0
+    while len(samples) < params.MAX_REPS:
+        t0 = time.perf_counter()
+        work()
+        dt = time.perf_counter() - t0
+        samples.append(dt)
+        spent += dt
+        if spent >= budget and len(samples) >= params.MIN_REPS:
+            break
+    return statistics.median(samples), len(samples)
+
+
+# ---------------------------------------------------------------- W1
+
+
+def vehicle_crew_matrices(p=params.VEHICLE_CREW):
+    """M, C, K of the 9-DoF vehicle-crew model, from its topology.
+
+    Coordinates [y1, y2, y3, y4, y5, y, theta, ywr, ywf]; seat mount at
+    y + xp*theta, rear station y + l1*theta, front station y - l2*theta.
+    """
+    n = 9
+    m = np.diag([p["m1"], p["m2"], p["m3"], p["m4"], p["m5"], p["m6"], p["iy"], p["mwr"], p["mwf"]])
+    k = np.zeros((n, n))
+    c = np.zeros((n, n))
+
+    def port(**coef):
+        g = np.zeros(n)
+        names = ["y1", "y2", "y3", "y4", "y5", "y", "theta", "ywr", "ywf"]
+        for name, value in coef.items():
+            g[names.index(name)] += value
+        return g
+
+    def element(kk, cc, g):
+        k[:, :] += kk * np.outer(g, g)
+        c[:, :] += cc * np.outer(g, g)
+
+    element(p["k1"], p["c1"], port(y1=1.0, y2=-1.0))
+    element(p["k2"], p["c2"], port(y2=1.0, y3=-1.0))
+    element(p["k3"], p["c3"], port(y3=1.0, y4=-1.0))
+    element(p["k4"], p["c4"], port(y4=1.0, y5=-1.0))
+    element(p["k5"], p["c5"], port(y5=1.0, y=-1.0, theta=-p["xp"]))
+    element(p["kr"], p["cr"], port(y=1.0, theta=p["l1"], ywr=-1.0))
+    element(p["kf"], p["cf"], port(y=1.0, theta=-p["l2"], ywf=-1.0))
+    element(p["kwr"], p["cwr"], port(ywr=1.0))  # tyre to the road input a1
+    element(p["kwf"], p["cwf"], port(ywf=1.0))  # tyre to the road input a2
+    return m, c, k
+
+
+def first_order(m, c, k):
+    """A = [0 I; -M^-1 K  -M^-1 C]."""
+    n = m.shape[0]
+    minv_k = np.linalg.solve(m, k)
+    minv_c = np.linalg.solve(m, c)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
+
+
+def w1():
+    m, c, k = vehicle_crew_matrices()
+    w2, shapes = sla.eigh(k, m)
+    freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
+    lam = np.linalg.eigvals(first_order(m, c, k))
+    lam = lam[lam.imag >= 0.0]  # one entry per complex pair, as the Rust side reports modes
+    wn = np.abs(lam)
+    zeta = -lam.real / wn
+    return freqs, shapes, lam, wn, zeta
+
+
+def w1_check(out):
+    freqs, _, lam, wn, zeta = out
+    order = np.lexsort((lam.imag, wn))
+    return {
+        "undamped_hz": freqs.tolist(),
+        "damped_wn": sorted(wn.tolist()),
+        "damped_zeta": [float(z) for z in zeta[order]],
+    }
+
+
+# ---------------------------------------------------------------- W2
+
+
+def seat_plant(p=params.CREW_SEAT):
+    """The paper's seat realization: states [X1, X1', Y1, Y1'], inputs [u, U], y = Y1."""
+    m1, m2, k1, k2, b1, b2 = p["ms"], p["mus"], p["ks"], p["kus"], p["cs"], p["cus"]
+    s = b1 / m1 + b1 / m2 + b2 / m2
+    a = np.array(
+        [
+            [0.0, 1.0, 0.0, 0.0],
+            [-b1 * b2 / (m1 * m2), 0.0, b1 / m1 * s - k1 / m1, -b1 / m1],
+            [b2 / m2, 0.0, -s, 1.0],
+            [k2 / m2, 0.0, -(k1 / m1 + k1 / m2 + k2 / m2), 0.0],
+        ]
+    )
+    b = np.array(
+        [
+            [0.0, 0.0],
+            [1.0 / m1, b1 * b2 / (m1 * m2)],
+            [0.0, -b2 / m2],
+            [1.0 / m1 + 1.0 / m2, -k2 / m2],
+        ]
+    )
+    c = np.array([[0.0, 0.0, 1.0, 0.0]])
+    d = np.zeros((1, 2))
+    return a, b, c, d
+
+
+def augment(ad, bd, c, ts):
+    """Aa = [Ad 0; ts*C 1], Ba = [Bd; 0]: x_i[k+1] = x_i[k] + ts*y[k]."""
+    n = ad.shape[0]
+    aa = np.block([[ad, np.zeros((n, 1))], [ts * c, np.ones((1, 1))]])
+    ba = np.vstack([bd, np.zeros((1, bd.shape[1]))])
+    return aa, ba
+
+
+def step_metrics(y, ts, amplitude, band):
+    """Peak |y|, overshoot (% of the step amplitude), settling time (band * amplitude)."""
+    mag = np.abs(y)
+    k_peak = int(np.argmax(mag))
+    outside = np.nonzero(mag > band * amplitude)[0]
+    settling = 0.0 if outside.size == 0 else (outside[-1] + 1) * ts
+    return {
+        "peak": float(y[k_peak]),
+        "peak_time": k_peak * ts,
+        "overshoot_pct": 100.0 * mag[k_peak] / amplitude,
+        "settling_time": settling,
+    }
+
+
+def closed_loop_step(aa, ba, c, k_gain, ts):
+    """Response of y = Y1 to a floor step U of STEP_M metres under u = -K x_a."""
+    acl = aa - ba[:, :1] @ k_gain
+    ca = np.hstack([c, np.zeros((1, 1))])
+    cl = control.ss(acl, ba[:, 1:2], ca, np.zeros((1, 1)), ts)
+    n = params.STEP_SAMPLES
+    u = np.full(n, params.STEP_M)
+    resp = control.forced_response(cl, T=np.arange(n) * ts, U=u)
+    y = np.asarray(resp.outputs).reshape(-1)
+    return step_metrics(y, ts, params.STEP_M, params.SETTLING_BAND)
+
+
+def seat_discrete():
+    a, b, c, d = seat_plant()
+    sysd = control.c2d(control.ss(a, b, c, d), params.TS, method="zoh")
+    aa, ba = augment(sysd.A, sysd.B, c, params.TS)
+    return sysd, c, aa, ba
+
+
+def w2():
+    _, c, aa, ba = seat_discrete()
+    k_gain, _, poles = control.dlqr(aa, ba[:, :1], np.diag(params.LQR_Q), params.LQR_R)
+    return k_gain, poles, closed_loop_step(aa, ba, c, k_gain, params.TS)
+
+
+def w2_check(out):
+    k_gain, _, metrics = out
+    return {"gain": np.asarray(k_gain).reshape(-1).tolist(), **metrics}
+
+
+# ---------------------------------------------------------------- W3
+
+
+class Lcg:
+    """64-bit LCG (Knuth's MMIX constants), identical to the Rust side."""
+
+    MASK = (1 << 64) - 1
+
+    def __init__(self, seed):
+        self.state = seed & self.MASK
+
+    def uniform(self):
+        """Uniform in [-1, 1): the top 53 bits of the state."""
+        self.state = (self.state * 6364136223846793005 + 1442695040888963407) & self.MASK
+        return 2.0 * ((self.state >> 11) * 2.0**-53) - 1.0
+
+
+def dare_system(n):
+    """Fixed random (A, B, Q, R): A scaled to spectral radius about 1, Q = I, R = I."""
+    m = max(1, n // 5)
+    rng = Lcg(params.DARE_SEED + n)
+    scale = np.sqrt(3.0 / n)
+    a = np.array([[rng.uniform() * scale for _ in range(n)] for _ in range(n)])
+    b = np.array([[rng.uniform() for _ in range(m)] for _ in range(n)])
+    return a, b, np.eye(n), np.eye(m)
+
+
+def w3_check(x):
+    return {"x": x.reshape(-1).tolist()}
+
+
+# ---------------------------------------------------------------- W4
+
+
+def chain_matrices(n):
+    """N equal masses in a fixed-free chain: ground - m - m - ... - m."""
+    mass, k = params.CHAIN_MASS, params.CHAIN_K
+    kk = np.diag(np.full(n, 2.0 * k)) - np.diag(np.full(n - 1, k), 1) - np.diag(np.full(n - 1, k), -1)
+    kk[-1, -1] = k
+    return np.diag(np.full(n, mass)), kk
+
+
+def w4(m, k):
+    w2, shapes = sla.eigh(k, m)
+    return np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi), shapes
+
+
+def w4_check(out):
+    return {"undamped_hz": out[0].tolist()}
+
+
+# ---------------------------------------------------------------- W5
+
+
+def exact_pairs(z):
+    """Real zeros made real and each complex pair made exactly conjugate.
+
+    Without slycot, python-control computes zeros as generalized eigenvalues,
+    whose pairs are conjugate only to rounding; place_poles insists on exact pairs.
+    """
+    tol = 1e-9 * np.abs(z)
+    upper = z[z.imag > tol]
+    return np.concatenate([z[np.abs(z.imag) <= tol].real, upper, upper.conj()])
+
+
+def w5():
+    modal = w1()
+    sysd, c, aa, ba = seat_discrete()
+    k_lqr, _, _ = control.dlqr(aa, ba[:, :1], np.diag(params.LQR_Q), params.LQR_R)
+    lqr_step = closed_loop_step(aa, ba, c, k_lqr, params.TS)
+    plant_u = control.ss(sysd.A, sysd.B[:, :1], c, np.zeros((1, 1)), params.TS)
+    zeros = exact_pairs(control.zeros(plant_u))
+    poles = np.concatenate([zeros, params.EXTRA_POLES])
+    k_place = control.place(aa, ba[:, :1], poles)
+    place_step = closed_loop_step(aa, ba, c, k_place, params.TS)
+    return modal, k_lqr, lqr_step, zeros, k_place, place_step
+
+
+def w5_check(out):
+    modal, k_lqr, lqr_step, zeros, k_place, place_step = out
+    zs = sorted(zeros.tolist(), key=lambda z: (z.real, z.imag))
+    return {
+        "undamped_hz": modal[0].tolist(),
+        "lqr_gain": np.asarray(k_lqr).reshape(-1).tolist(),
+        "lqr_step": lqr_step,
+        "zeros_re": [z.real for z in zs],
+        "zeros_im": [z.imag for z in zs],
+        "place_gain": np.asarray(k_place).reshape(-1).tolist(),
+        "place_step": place_step,
+    }
+
+
+# ---------------------------------------------------------------- driver
+
+
+def run(name, work, check):
+    seconds, reps = median_seconds(work)
+    return {"name": name, "median_s": seconds, "reps": reps, "check": check(work())}
+
+
+def main():
+    results = [run("W1 vehicle-crew modal", w1, w1_check), run("W2 seat ZOH+DLQR+step", w2, w2_check)]
+    for n in params.DARE_SIZES:
+        a, b, q, r = dare_system(n)
+        results.append(run(f"W3 DARE n={n}", lambda: sla.solve_discrete_are(a, b, q, r), w3_check))
+    for n in params.CHAIN_SIZES:
+        m, k = chain_matrices(n)
+        results.append(run(f"W4 chain N={n}", lambda: w4(m, k), w4_check))
+    results.append(run("W5 paper pipeline", w5, w5_check))
+    versions = {
+        "python": sys.version.split()[0],
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "control": control.__version__,
+    }
+    json.dump({"side": "python", "versions": versions, "results": results}, sys.stdout)
+    print()
+
+
+if __name__ == "__main__":
+    main()
