@@ -36,6 +36,19 @@ crate::model! {
     /// under the front wheel, which meets the profile first, `a2` the road
     /// under the rear wheel, the same profile `alpha = (l1 + l2)/V` later.
     /// (The printed equation (8) gives `a1` to the rear wheel.)
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped::SecondOrderModel;
+    /// use lumped::models::VehicleCrew;
+    ///
+    /// assert_eq!(VehicleCrew::N, 9);
+    /// let modes = VehicleCrew::DEFAULT.undamped_modes()?;
+    /// let bounce = modes.mode_for_name("y")?;
+    /// assert!((modes.frequencies_hz()[bounce] - 0.3760).abs() < 5e-5); // Table 3 as printed
+    /// # Ok::<(), lumped::Error>(())
+    /// ```
     pub struct VehicleCrew {
         params {
             /// Head mass `m1` (kg), Table 2.
@@ -397,6 +410,13 @@ impl Default for RoadBump {
 impl RoadBump {
     /// The paper's bump: `A = 0.15` m, `lambda = 4` m, `V = 11.11` m/s
     /// (40 km/h), window `2 lambda / V`.
+    ///
+    /// ```
+    /// use lumped::models::RoadBump;
+    ///
+    /// let bump = RoadBump::PAPER;
+    /// assert!((bump.omega() - 17.45).abs() < 5e-3); // 2 pi V / lambda, printed 17.45 rad/s
+    /// ```
     pub const PAPER: Self = Self {
         height: 0.15,
         wavelength: 4.0,

@@ -5,6 +5,17 @@
 //! which matrix, which shape, the residual, the iteration count.
 
 /// Result alias used throughout `lumped`.
+///
+/// ```
+/// fn half(ts: f64) -> lumped_model::Result<f64> {
+///     if ts > 0.0 {
+///         Ok(ts / 2.0)
+///     } else {
+///         Err(lumped_model::Error::InvalidArgument { name: "ts", reason: "must be positive".into() })
+///     }
+/// }
+/// assert!(half(-1.0).is_err());
+/// ```
 pub type Result<T, E = Error> = core::result::Result<T, E>;
 
 /// Everything that can go wrong in `lumped`.
