@@ -195,3 +195,170 @@ fn bad_signals_and_rates_are_typed_errors() {
     assert!(ToneBurst::whole_body(Some(1)).samples(0.0).is_err());
     assert!(ToneBurst::motion_sickness(f64::NAN).samples(10.0).is_err());
 }
+
+/// ISO 2631-1 eq. (2) for the piecewise-constant record (sample `k` held
+/// over `[k/fs, (k+1)/fs)`), from the cumulative integral `C(t) = ∫₀^t a²`,
+/// linear between the sample edges: `[(C(t0) - C(t0 - τ)) / τ]^½` at
+/// `t0 = (k+1)/fs`, `C = 0` before the record.
+fn linear_running_reference(x: &[f64], fs: f64, tau: f64) -> Vec<f64> {
+    let mut c = vec![0.0];
+    for v in x {
+        c.push(c[c.len() - 1] + v * v / fs);
+    }
+    let at = |t: f64| -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let j = (t * fs).floor() as usize;
+        c[j] + (t * fs - j as f64) * x[j] * x[j] / fs
+    };
+    (0..x.len())
+        .map(|k| {
+            let t0 = (k + 1) as f64 / fs;
+            ((c[k + 1] - at(t0 - tau)) / tau).sqrt()
+        })
+        .collect()
+}
+
+/// A deterministic record with shocks and a slow swell (an LCG's noise).
+fn test_record(n: usize) -> Vec<f64> {
+    let mut state = 12_345_u64;
+    (0..n)
+        .map(|k| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let noise = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            let shock = if k % 97 == 13 { 6.0 } else { 0.0 };
+            noise + shock + (k as f64 * 0.01).sin()
+        })
+        .collect()
+}
+
+#[test]
+fn the_linear_running_rms_integrates_over_exactly_tau() {
+    // a constant 1 m/s² reads 1 whatever τ fs (the cases: 1.0911,
+    // 1.0954, 1.1547, 0.9995 before, from round(τ fs) samples over τ fs)
+    for (fs, tau) in [
+        (2.52_f64, 1.0_f64),
+        (10.0, 0.25),
+        (3.0, 0.5),
+        (400.4, 1.0),
+        (1000.0, 1.0),
+        (8000.0, 0.125),
+        (0.5, 1.0), // τ fs = 0.5: half of the latest sample
+    ] {
+        let n = (10.0 * tau * fs).ceil() as usize + 5;
+        // τ = 1 s is the default (and the only way to τ fs < 1)
+        let e = Exposure::new(&vec![1.0; n], fs).unwrap();
+        let e = if (tau - 1.0).abs() < f64::EPSILON {
+            e
+        } else {
+            e.with_integration_time(tau).unwrap()
+        };
+        let mtvv = e.mtvv(RunningRms::Linear);
+        assert!((mtvv - 1.0).abs() < 1e-14, "fs {fs}, tau {tau}: {mtvv}");
+        let ratio = e.mtvv_ratio(RunningRms::Linear).unwrap();
+        assert!((ratio - 1.0).abs() < 1e-14, "fs {fs}, tau {tau}: {ratio}");
+    }
+    // against the cumulative integral, whole and fractional τ fs
+    let x = test_record(700);
+    for (fs, tau) in [
+        (100.0, 0.25),
+        (100.0, 0.255),
+        (2.52, 1.0),
+        (3.0, 0.5),
+        (10.0, 0.25),
+        (400.4, 1.0),
+        (7.0, 1.0 / 7.0),
+        (1000.0, 1.0), // longer than the record: the integral from 0 throughout
+    ] {
+        let e = Exposure::new(&x, fs)
+            .unwrap()
+            .with_integration_time(tau)
+            .unwrap();
+        let ours = e.running_rms(RunningRms::Linear);
+        let reference = linear_running_reference(&x, fs, tau);
+        // compared in a², relative to the whole integral over τ (the
+        // reference's differences of a cumulative sum round to that)
+        let whole = x.iter().map(|v| v * v).sum::<f64>() / fs / tau;
+        let worst = ours
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a * a - b * b).abs() / whole)
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-14, "fs {fs}, tau {tau}: {worst:e}");
+        let mtvv = reference.iter().fold(0.0_f64, |m, v| m.max(*v));
+        assert!((e.mtvv(RunningRms::Linear) / mtvv - 1.0).abs() < 1e-13);
+        assert!((e.mtvv_ratio(RunningRms::Linear).unwrap() - mtvv / e.rms()).abs() < 1e-12);
+    }
+    // the same convention as rms: over the whole record the running value is a_w
+    for fs in [100.0, 2.52, 400.4] {
+        let e = Exposure::new(&x, fs).unwrap();
+        let whole = e.duration();
+        let r = e.with_integration_time(whole).unwrap();
+        let last = r.running_rms(RunningRms::Linear)[x.len() - 1];
+        assert!(
+            (last / r.rms() - 1.0).abs() < 1e-14,
+            "fs {fs}: {last} vs {}",
+            r.rms()
+        );
+    }
+}
+
+#[test]
+fn the_additional_methods_follow_the_exact_running_rms() {
+    // [1, 1, 0, 0] at 3 Hz, τ = 0.5 s (1.5 samples): MTVV = 1 (one sample
+    // and half of the other, over 1.5), a_w = 1/√2, ratio √2 < 1.5. Two whole
+    // samples over 1.5 made it 1.1547 √2 = 1.633 and called for the method.
+    let e = Exposure::new(&[1.0, 1.0, 0.0, 0.0], 3.0)
+        .unwrap()
+        .with_integration_time(0.5)
+        .unwrap();
+    assert!((e.mtvv(RunningRms::Linear) - 1.0).abs() < 1e-15);
+    let ratio = e.mtvv_ratio(RunningRms::Linear).unwrap();
+    assert!((ratio - 2f64.sqrt()).abs() < 1e-15, "{ratio}");
+    assert!(!e.additional_methods().mtvv);
+    // one more zero sample: √(5/2) = 1.58 > 1.5, the method is called for
+    let e = Exposure::new(&[1.0, 1.0, 0.0, 0.0, 0.0], 3.0)
+        .unwrap()
+        .with_integration_time(0.5)
+        .unwrap();
+    assert!((e.mtvv_ratio(RunningRms::Linear).unwrap() - 2.5f64.sqrt()).abs() < 1e-15);
+    assert!(e.additional_methods().mtvv);
+}
+
+#[test]
+fn the_exponential_running_rms_has_no_bias_at_fractional_tau_fs() {
+    // constant 1 from rest: 1 - e^{-t0/τ} at t0 = (k+1)/fs, exactly eq. (3)
+    // for the held samples, whole or fractional τ fs
+    for (fs, tau) in [
+        (2.52_f64, 1.0_f64),
+        (3.0, 0.5),
+        (400.4, 1.0),
+        (1000.0, 0.125),
+    ] {
+        let n = (8.0 * tau * fs).ceil() as usize;
+        let e = Exposure::new(&vec![1.0; n], fs)
+            .unwrap()
+            .with_integration_time(tau)
+            .unwrap();
+        for (k, r) in e.running_rms(RunningRms::Exponential).iter().enumerate() {
+            let t0 = (k + 1) as f64 / fs;
+            let exact = (1.0 - (-t0 / tau).exp()).sqrt();
+            assert!(
+                (r - exact).abs() < 1e-14,
+                "fs {fs}, tau {tau}, k {k}: {r} vs {exact}"
+            );
+        }
+    }
+    // a long τ: 1 - α from expm1, not 1 - e^{-x} (which loses ~1e-10 here)
+    let fs = 1e6;
+    let e = Exposure::new(&[1.0; 10], fs)
+        .unwrap()
+        .with_integration_time(1.0)
+        .unwrap();
+    let r = e.running_rms(RunningRms::Exponential)[0];
+    let exact = (-(-1e-6_f64).exp_m1()).sqrt();
+    assert!((r / exact - 1.0).abs() < 1e-15, "{r} vs {exact}");
+}

@@ -142,7 +142,7 @@ impl Exposure {
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] unless `tau` is finite and at least one
-    /// sampling interval.
+    /// sampling interval, and `tau fs` (the window in samples) is finite.
     ///
     /// # Examples
     ///
@@ -158,7 +158,7 @@ impl Exposure {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn with_integration_time(mut self, tau: f64) -> Result<Self> {
-        if !(tau.is_finite() && tau * self.fs >= 1.0) {
+        if !(tau.is_finite() && tau * self.fs >= 1.0 && (tau * self.fs).is_finite()) {
             return Err(Error::InvalidArgument {
                 name: "tau",
                 reason: format!(
@@ -211,38 +211,62 @@ impl Exposure {
     /// The running r.m.s. value at every sample (m/s²), integration time
     /// [`Exposure::integration_time`].
     ///
-    /// Linear: the mean of `a²` over the last `round(τ fs)` samples, over
-    /// fewer at the start (the integral from 0, still divided by `τ`).
-    /// Exponential: `r[k] = α r[k-1] + (1 - α) a²[k]`, `α = e^{-1/(τ fs)}`,
-    /// the exact response of `τ r' = a² - r` to `a²` held over each step.
+    /// The samples are read as in [`Exposure::rms`] and [`Exposure::vdv`]:
+    /// sample `k` stands for `a[k]` held over `[k/fs, (k+1)/fs)`, and the
+    /// value at sample `k` is the one at the end of that interval,
+    /// `t0 = (k+1)/fs`.
+    ///
+    /// Linear: ISO 2631-1 eq. (2) integrated exactly over the last `τ`
+    /// seconds of that piecewise-constant signal. With `τ fs = m + φ`
+    /// (`m` whole samples, `0 <= φ < 1`) that is the `m` latest samples in
+    /// full and the fraction `φ` of the one before, divided by `τ fs`; at
+    /// the start, where less than `τ` has elapsed, the integral from 0 (still
+    /// divided by `τ`). Exponential: `r[k] = α r[k-1] + (1 - α) a²[k]`,
+    /// `α = e^{-1/(τ fs)}`, the exact response of `τ r' = a² - r` to `a²`
+    /// held over each step (eq. 3 for the same signal), so a constant `a`
+    /// gives `a (1 - e^{-t0/τ})^½` at any `τ fs`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::{Exposure, RunningRms};
+    ///
+    /// // τ fs = 2.52 is not a whole number of samples: the window takes two
+    /// // samples and 0.52 of a third, and a constant 1 m/s² reads 1
+    /// let e = Exposure::new(&[1.0; 10], 2.52)?;
+    /// let r = e.running_rms(RunningRms::Linear);
+    /// assert!((r[9] - 1.0).abs() < 1e-15);
+    /// // before τ has elapsed: the integral from 0 (2 samples) over τ
+    /// assert!((r[1] - (2.0 / 2.52_f64).sqrt()).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn running_rms(&self, kind: RunningRms) -> Vec<f64> {
         let tau = self.integration_time;
+        let squares = self.signal.iter().map(|v| v * v);
         match kind {
             RunningRms::Linear => {
-                let window = ((tau * self.fs).round() as usize).max(1);
-                let scale = 1.0 / (tau * self.fs);
-                let mut sum = 0.0_f64;
-                let squares: Vec<f64> = self.signal.iter().map(|v| v * v).collect();
-                squares
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| {
-                        sum += s;
-                        if k >= window {
-                            sum -= squares[k - window];
-                        }
-                        // the running difference can leave a rounding residue below zero
-                        (sum.max(0.0) * scale).sqrt()
-                    })
+                let width = tau * self.fs;
+                let whole = width.floor();
+                let fraction = width - whole;
+                // a window longer than the record never drops a sample
+                let m = if whole < self.signal.len() as f64 {
+                    whole as usize
+                } else {
+                    usize::MAX
+                };
+                linear_running(&squares.collect::<Vec<f64>>(), m, fraction)
+                    .into_iter()
+                    .map(|s| (s / width).sqrt())
                     .collect()
             }
             RunningRms::Exponential => {
-                let alpha = (-1.0 / (tau * self.fs)).exp();
+                // 1 - α without the cancellation of 1 - e^{-x} for a long τ
+                let x = 1.0 / (tau * self.fs);
+                let (alpha, gain) = ((-x).exp(), -(-x).exp_m1());
                 let mut r = 0.0;
-                self.signal
-                    .iter()
-                    .map(|v| {
-                        r = alpha * r + (1.0 - alpha) * v * v;
+                squares
+                    .map(|s| {
+                        r = alpha * r + gain * s;
                         r.sqrt()
                     })
                     .collect()
@@ -279,6 +303,39 @@ impl Exposure {
             vdv: self.vdv_ratio().is_some_and(|r| r > VDV_RATIO_LIMIT),
         }
     }
+}
+
+/// `∫` over the last `m + fraction` samples of the piecewise-constant
+/// `squares` (in units of one sample), at the end of every sample: the `m`
+/// latest in full (fewer at the start) and `fraction` of the one before.
+/// The running sum of the `m` latest is recomputed from the samples once
+/// every `m` steps, so that the rounding of the additions and subtractions
+/// does not accumulate over a long record (`O(N)` in all).
+fn linear_running(squares: &[f64], m: usize, fraction: f64) -> Vec<f64> {
+    let mut full = 0.0_f64;
+    squares
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            if m == 0 {
+                return fraction * s;
+            }
+            full += s;
+            if k >= m {
+                full -= squares[k - m];
+                if (k + 1) % m == 0 {
+                    full = squares[k + 1 - m..=k].iter().sum();
+                }
+            }
+            // the running difference can leave a rounding residue below zero
+            let partial = if k >= m {
+                fraction * squares[k - m]
+            } else {
+                0.0
+            };
+            (full + partial).max(0.0)
+        })
+        .collect()
 }
 
 #[cfg(test)]
