@@ -15,6 +15,7 @@ mod linalg;
 pub mod metrics;
 pub mod modal;
 pub mod road;
+mod scale;
 mod second_order;
 pub mod sensitivity;
 pub mod simulate;

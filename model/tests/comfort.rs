@@ -362,3 +362,109 @@ fn the_exponential_running_rms_has_no_bias_at_fractional_tau_fs() {
     let exact = (-(-1e-6_f64).exp_m1()).sqrt();
     assert!((r / exact - 1.0).abs() < 1e-15, "{r} vs {exact}");
 }
+
+/// The reason of an `Error::Unsupported`, or a panic naming what came instead.
+fn unsupported<T: std::fmt::Debug>(r: Result<T, Error>) -> String {
+    match r {
+        Err(Error::Unsupported { reason }) => reason,
+        other => panic!("expected Error::Unsupported, got {other:?}"),
+    }
+}
+
+#[test]
+fn exposures_of_tiny_and_huge_records_are_exact() {
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    // [1e-90; 2] at 100 Hz: VDV = 1e-90 (2/100)^¼ = 3.76e-91 (was 0: the
+    // fourth powers underflowed); [1e-170; 2]: a_w = 1e-170 (was 0, and no
+    // crest factor); [1e160; 2]: representable values (was refused)
+    for a in [1e-90, 1e-170, 1e160, 1e-300, 1e300] {
+        let e = Exposure::new(&[a, -a], 100.0).unwrap();
+        assert!(rel(e.rms(), a) < 1e-15, "{a}: rms {}", e.rms());
+        assert!(
+            rel(e.vdv(), a * 0.02_f64.powf(0.25)) < 1e-15,
+            "{a}: vdv {}",
+            e.vdv()
+        );
+        assert!(
+            rel(e.msdv(), a * 0.02_f64.sqrt()) < 1e-15,
+            "{a}: msdv {}",
+            e.msdv()
+        );
+        assert!(rel(e.crest_factor().unwrap(), 1.0) < 1e-15);
+        // τ = 1 s at 100 Hz: the whole 0.02 s record over 1 s
+        assert!(rel(e.mtvv(RunningRms::Linear), a * 0.02_f64.sqrt()) < 1e-15);
+        assert!(rel(e.vdv_ratio().unwrap(), 1.0) < 1e-15);
+    }
+    assert!(
+        (Exposure::new(&[1e-90; 2], 100.0).unwrap().vdv() - 3.760_603_093_086_394e-91).abs()
+            < 1e-105
+    );
+    // a subnormal record: the values as exact as the subnormal grid allows
+    let e = Exposure::new(&[1e-320; 4], 100.0).unwrap();
+    assert_eq!(e.rms().to_bits(), 1e-320_f64.to_bits());
+    assert!(rel(e.vdv(), 1e-320 * 0.04_f64.powf(0.25)) < 2e-3);
+    // every value of a scaled record is the scaled value of the record
+    let x = test_record(3000);
+    let base = Exposure::new(&x, 400.4).unwrap();
+    for s in [1e-250, 1e-200, 1e200, 1e250] {
+        let y: Vec<f64> = x.iter().map(|v| v * s).collect();
+        let e = Exposure::new(&y, 400.4).unwrap();
+        for (what, ours, exact) in [
+            ("rms", e.rms(), base.rms() * s),
+            ("vdv", e.vdv(), base.vdv() * s),
+            ("msdv", e.msdv(), base.msdv() * s),
+            ("peak", e.peak(), base.peak() * s),
+            (
+                "mtvv",
+                e.mtvv(RunningRms::Linear),
+                base.mtvv(RunningRms::Linear) * s,
+            ),
+            (
+                "mtvv exp",
+                e.mtvv(RunningRms::Exponential),
+                base.mtvv(RunningRms::Exponential) * s,
+            ),
+            (
+                "crest",
+                e.crest_factor().unwrap(),
+                base.crest_factor().unwrap(),
+            ),
+            (
+                "vdv ratio",
+                e.vdv_ratio().unwrap(),
+                base.vdv_ratio().unwrap(),
+            ),
+            (
+                "mtvv ratio",
+                e.mtvv_ratio(RunningRms::Linear).unwrap(),
+                base.mtvv_ratio(RunningRms::Linear).unwrap(),
+            ),
+        ] {
+            assert!(
+                ours.is_finite() && rel(ours, exact) < 1e-13,
+                "{s:e} {what}: {ours:e} vs {exact:e}"
+            );
+        }
+        assert_eq!(e.additional_methods(), base.additional_methods());
+    }
+}
+
+#[test]
+fn exposures_that_f64_cannot_hold_are_refused_by_name() {
+    // VDV = 1e300 (2e300)^¼ overflows
+    let reason = unsupported(Exposure::new(&[1e300; 2], 1e-300));
+    assert!(reason.contains("VDV of the record overflows"), "{reason}");
+    // VDV = 1.2e305 is representable, MSDV = 1e300 (2e20)^½ is not
+    let reason = unsupported(Exposure::new(&[1e300; 2], 1e-20));
+    assert!(reason.contains("MSDV of the record overflows"), "{reason}");
+    // VDV = 1e-300 (2e-300)^¼ = 1.2e-375 rounds to zero
+    let reason = unsupported(Exposure::new(&[1e-300; 2], 1e300));
+    assert!(reason.contains("VDV of the record underflows"), "{reason}");
+    // the running r.m.s. over a window of 1e300 samples of 1e-200 m/s²
+    let e = Exposure::new(&[1e-200; 2], 1e10).unwrap();
+    let reason = unsupported(e.with_integration_time(1e290));
+    assert!(
+        reason.contains("running r.m.s. of the record underflows"),
+        "{reason}"
+    );
+}

@@ -1,7 +1,7 @@
 //! Exposure values of a weighted acceleration record (ISO 2631-1:1997, 6).
 
 use super::filter::checked_signal;
-use crate::{Error, Result};
+use crate::{Error, Result, scale};
 
 /// How a running r.m.s. value integrates the recent past (ISO 2631-1:1997,
 /// 6.3.1; the "integration time" `τ`, 1 s by default).
@@ -70,9 +70,13 @@ pub const VDV_RATIO_LIMIT: f64 = 1.75;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Exposure {
+    /// The record scaled by `2^-exponent` (exact), its largest magnitude in `[1, 2)`.
     signal: Vec<f64>,
+    /// The power of two the record was scaled by.
+    exponent: i32,
     fs: f64,
     integration_time: f64,
+    /// `Σ a²` and `Σ a⁴` of the scaled record (in `[1, 4N]` and `[1, 16N]`).
     sum2: f64,
     sum4: f64,
     peak: f64,
@@ -105,7 +109,29 @@ impl Exposure {
     ///
     /// [`Error::InvalidArgument`] for an empty signal or a sampling rate that
     /// is not positive and finite, [`Error::NonFinite`] at the first NaN or
-    /// infinity, [`Error::Unsupported`] when the fourth powers overflow.
+    /// infinity, [`Error::Unsupported`] naming the value (r.m.s., VDV, MSDV,
+    /// duration, running r.m.s.) when one is not representable in `f64`: it
+    /// overflows, or it rounds to zero though the record is not zero.
+    ///
+    /// The sums are formed on the record scaled by a power of two (exact),
+    /// as LAPACK's `dnrm2` scales a sum of squares, so that neither the
+    /// squares nor the fourth powers overflow or underflow on the way: a
+    /// record of `1e-170` or `1e160` m/s² has the exact r.m.s. and VDV of
+    /// its values, and only a value that itself lies outside `f64` is refused.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Exposure;
+    ///
+    /// // (1e160)^4 overflows f64, the VDV (∫ a⁴ dt)^¼ does not
+    /// let e = Exposure::new(&[1e160; 2], 100.0)?;
+    /// assert!((e.rms() / 1e160 - 1.0).abs() < 1e-15);
+    /// assert!((e.vdv() / (1e160 * 0.02_f64.powf(0.25)) - 1.0).abs() < 1e-15);
+    /// // a sample rate so low that the VDV itself overflows is refused
+    /// assert!(Exposure::new(&[1e300; 2], 1e-300).is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn new(weighted: &[f64], fs: f64) -> Result<Self> {
         checked_signal(weighted)?;
         if !(fs.is_finite() && fs > 0.0) {
@@ -114,26 +140,62 @@ impl Exposure {
                 reason: format!("sampling rate must be positive and finite, got {fs}"),
             });
         }
-        let (mut sum2, mut sum4, mut peak) = (0.0, 0.0, 0.0_f64);
-        for v in weighted {
+        let peak = weighted.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let exponent = scale::exponent(peak);
+        let signal: Vec<f64> = weighted
+            .iter()
+            .map(|v| scale::ldexp(*v, -exponent))
+            .collect();
+        let (mut sum2, mut sum4) = (0.0, 0.0);
+        for v in &signal {
             let v2 = v * v;
             sum2 += v2;
             sum4 += v2 * v2;
-            peak = peak.max(v.abs());
         }
-        if !sum4.is_finite() {
-            return Err(Error::Unsupported {
-                reason: "the fourth powers of the signal overflow; scale it".to_owned(),
-            });
-        }
-        Ok(Self {
-            signal: weighted.to_vec(),
+        let exposure = Self {
+            signal,
+            exponent,
             fs,
             integration_time: 1.0,
             sum2,
             sum4,
             peak,
-        })
+        };
+        exposure.representable()?;
+        Ok(exposure)
+    }
+
+    /// Fails with [`Error::Unsupported`] when a value of the exposure
+    /// overflows `f64` or rounds to zero for a record that is not zero.
+    fn representable(&self) -> Result<()> {
+        let nonzero = self.peak > 0.0;
+        let width = self.integration_time * self.fs;
+        // the running r.m.s. at the peak sample is at least peak / √max(τ fs, 1)
+        let running = scale::ldexp(1.0 / width.max(1.0).sqrt(), self.exponent);
+        for (what, value) in [
+            ("r.m.s.", self.rms()),
+            ("VDV", self.vdv()),
+            ("MSDV", self.msdv()),
+            ("duration", self.duration()),
+            ("running r.m.s.", running),
+        ] {
+            let wrong = if !value.is_finite() {
+                Some("overflows")
+            } else if nonzero && value == 0.0 {
+                Some("underflows")
+            } else {
+                None
+            };
+            if let Some(how) = wrong {
+                return Err(Error::Unsupported {
+                    reason: format!(
+                        "the {what} of the record {how} f64 (peak {:e} m/s², fs {} Hz, tau {} s)",
+                        self.peak, self.fs, self.integration_time
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The same exposure with the running-r.m.s. integration time `tau`
@@ -142,7 +204,9 @@ impl Exposure {
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] unless `tau` is finite and at least one
-    /// sampling interval, and `tau fs` (the window in samples) is finite.
+    /// sampling interval, and `tau fs` (the window in samples) is finite;
+    /// [`Error::Unsupported`] when the running r.m.s. would round to zero
+    /// (a window of more than about `1e308` samples on a tiny record).
     ///
     /// # Examples
     ///
@@ -168,6 +232,7 @@ impl Exposure {
             });
         }
         self.integration_time = tau;
+        self.representable()?;
         Ok(self)
     }
 
@@ -183,18 +248,36 @@ impl Exposure {
 
     /// Weighted r.m.s. acceleration `a_w` (m/s²).
     pub fn rms(&self) -> f64 {
+        scale::ldexp(self.scaled_rms(), self.exponent)
+    }
+
+    /// The r.m.s. of the scaled record.
+    fn scaled_rms(&self) -> f64 {
         (self.sum2 / self.signal.len() as f64).sqrt()
     }
 
     /// Vibration dose value `VDV = [∫ a⁴ dt]^¼` (m/s^1.75).
     pub fn vdv(&self) -> f64 {
-        (self.sum4 / self.fs).powf(0.25)
+        let q = self.sum4 / self.fs;
+        let root = if q.is_finite() && q >= f64::MIN_POSITIVE {
+            q.powf(0.25)
+        } else {
+            // fs near the ends of the range: the quotient alone over- or underflows
+            self.sum4.powf(0.25) / self.fs.powf(0.25)
+        };
+        scale::ldexp(root, self.exponent)
     }
 
     /// Motion sickness dose value `MSDV = [∫ a² dt]^½` (m/s^1.5); meaningful
     /// for a record weighted with [`Weighting::Wf`](super::Weighting::Wf).
     pub fn msdv(&self) -> f64 {
-        (self.sum2 / self.fs).sqrt()
+        let q = self.sum2 / self.fs;
+        let root = if q.is_finite() && q >= f64::MIN_POSITIVE {
+            q.sqrt()
+        } else {
+            self.sum2.sqrt() / self.fs.sqrt()
+        };
+        scale::ldexp(root, self.exponent)
     }
 
     /// Largest absolute value of the weighted signal (m/s²).
@@ -204,8 +287,8 @@ impl Exposure {
 
     /// Crest factor `max|a| / a_w`, `None` for a record that is zero throughout.
     pub fn crest_factor(&self) -> Option<f64> {
-        let rms = self.rms();
-        (rms > 0.0).then(|| self.peak / rms)
+        let rms = self.scaled_rms();
+        (rms > 0.0).then(|| scale::ldexp(self.peak, -self.exponent) / rms)
     }
 
     /// The running r.m.s. value at every sample (m/s²), integration time
@@ -241,6 +324,14 @@ impl Exposure {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn running_rms(&self, kind: RunningRms) -> Vec<f64> {
+        self.scaled_running(kind)
+            .into_iter()
+            .map(|r| scale::ldexp(r, self.exponent))
+            .collect()
+    }
+
+    /// The running r.m.s. of the scaled record.
+    fn scaled_running(&self, kind: RunningRms) -> Vec<f64> {
         let tau = self.integration_time;
         let squares = self.signal.iter().map(|v| v * v);
         match kind {
@@ -277,19 +368,26 @@ impl Exposure {
     /// Maximum transient vibration value: the largest running r.m.s. value
     /// (ISO 2631-1:1997, eq. 4), m/s².
     pub fn mtvv(&self, kind: RunningRms) -> f64 {
-        self.running_rms(kind).into_iter().fold(0.0, f64::max)
+        scale::ldexp(self.scaled_mtvv(kind), self.exponent)
+    }
+
+    /// The MTVV of the scaled record.
+    fn scaled_mtvv(&self, kind: RunningRms) -> f64 {
+        self.scaled_running(kind).into_iter().fold(0.0, f64::max)
     }
 
     /// `MTVV / a_w` (ISO 2631-1:1997, eq. 8), `None` for a zero record.
     pub fn mtvv_ratio(&self, kind: RunningRms) -> Option<f64> {
-        let rms = self.rms();
-        (rms > 0.0).then(|| self.mtvv(kind) / rms)
+        let rms = self.scaled_rms();
+        (rms > 0.0).then(|| self.scaled_mtvv(kind) / rms)
     }
 
     /// `VDV / (a_w T^¼)` (ISO 2631-1:1997, eq. 9), `None` for a zero record.
     pub fn vdv_ratio(&self) -> Option<f64> {
-        let rms = self.rms();
-        (rms > 0.0).then(|| self.vdv() / (rms * self.duration().powf(0.25)))
+        // VDV / (a_w T^¼) = (Σ a⁴ / N)^¼ / (Σ a² / N)^½: free of fs and the scale
+        let n = self.signal.len() as f64;
+        let rms = self.scaled_rms();
+        (rms > 0.0).then(|| (self.sum4 / n).powf(0.25) / rms)
     }
 
     /// Which additional evaluation methods ISO 2631-1 calls for on this
@@ -366,7 +464,10 @@ mod tests {
             })
         ));
         assert!(Exposure::new(&[1.0], 0.0).is_err());
-        assert!(Exposure::new(&[1e100], 1.0).is_err());
+        assert!(matches!(
+            Exposure::new(&[1e300; 2], 1e-300),
+            Err(Error::Unsupported { reason }) if reason.contains("VDV of the record overflows")
+        ));
         let e = Exposure::new(&[0.0; 10], 10.0).unwrap();
         assert!(e.crest_factor().is_none() && e.vdv_ratio().is_none());
         assert!(e.clone().with_integration_time(0.01).is_err());
