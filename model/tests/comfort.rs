@@ -468,3 +468,72 @@ fn exposures_that_f64_cannot_hold_are_refused_by_name() {
         "{reason}"
     );
 }
+
+#[test]
+fn weightings_filter_records_up_to_f64_max() {
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE);
+    let fs = 1000.0;
+    // [MAX, -MAX, MAX] gave Ok([NaN, NaN, NaN]), [1e308, 1e308] Ok([3.9e290, -inf]):
+    // the five-tap correction and the end continuation overflowed. The
+    // filter is linear: the output is that of the record scaled by 2^-600
+    // (filtered without any scaling), scaled back.
+    for x in [
+        vec![f64::MAX, -f64::MAX, f64::MAX],
+        vec![1e308, 1e308],
+        vec![1e308; 50],
+        vec![-f64::MAX, 0.0, 3.0, f64::MAX, 1e-300],
+    ] {
+        for w in [Weighting::Wk, Weighting::Wd, Weighting::Wb] {
+            let y = w.filter(&x, fs).unwrap();
+            let small: Vec<f64> = x.iter().map(|v| v * 2f64.powi(-600)).collect();
+            let reference: Vec<f64> = w
+                .filter(&small, fs)
+                .unwrap()
+                .iter()
+                .map(|v| v * 2f64.powi(600))
+                .collect();
+            assert!(y.iter().all(|v| v.is_finite()), "{w:?} {x:?}: {y:?}");
+            for (a, b) in y.iter().zip(&reference) {
+                assert!(rel(*a, *b) < 1e-15, "{w:?} {x:?}: {a:e} vs {b:e}");
+            }
+        }
+    }
+    // a 6.17 Hz sine (where |Wk| = 1.0545 is largest) of amplitude 0.9 MAX:
+    // its weighted amplitude 0.949 MAX is representable and comes out
+    let f = 6.17;
+    let sine = |amplitude: f64| -> Vec<f64> {
+        (0..20_000)
+            .map(|k| amplitude * (2.0 * PI * f * k as f64 / fs).sin())
+            .collect()
+    };
+    let y = Weighting::Wk.filter(&sine(0.9 * f64::MAX), fs).unwrap();
+    let peak = y[10_000..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let exact = 0.9 * Weighting::Wk.response(f).norm();
+    assert!((peak / f64::MAX / exact - 1.0).abs() < 1e-4, "{peak:e}");
+    // at 0.99 MAX the weighted sine (1.044 MAX) is not: a typed error
+    match Weighting::Wk.filter(&sine(0.99 * f64::MAX), fs) {
+        Err(Error::Unsupported { reason }) => {
+            assert!(
+                reason.contains("weighted signal overflows f64 at sample"),
+                "{reason}"
+            );
+        }
+        other => panic!("expected Error::Unsupported, got {other:?}"),
+    }
+    // tiny records, subnormals included: the scaled output of the unit record
+    let unit = sine(1.0);
+    let base = Weighting::Wk.filter(&unit, fs).unwrap();
+    for s in [1e-200, 1e-300, 2f64.powi(-1040)] {
+        let x: Vec<f64> = unit.iter().map(|v| v * s).collect();
+        let y = Weighting::Wk.filter(&x, fs).unwrap();
+        let scale = base.iter().fold(0.0_f64, |m, v| m.max(v.abs())) * s;
+        let worst = y
+            .iter()
+            .zip(&base)
+            .map(|(a, b)| (a - b * s).abs() / scale)
+            .fold(0.0, f64::max);
+        // 2^-1040 leaves the record 34 bits of the subnormal grid
+        let tol = if s < f64::MIN_POSITIVE { 1e-9 } else { 1e-14 };
+        assert!(worst < tol, "{s:e}: {worst:e}");
+    }
+}

@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, Matrix2, Matrix4, Vector4};
 
 use super::Weighting;
 use crate::simulate::{InputHold, Sampled};
-use crate::{Error, Result, StateSpace};
+use crate::{Error, Result, StateSpace, scale};
 
 /// The five taps `c[-2..=2]` of the interpolation correction.
 const CORRECTION: [f64; 5] = [
@@ -14,6 +14,11 @@ const CORRECTION: [f64; 5] = [
     -23.0 / 180.0,
     1.0 / 90.0,
 ];
+
+/// Records whose largest magnitude lies outside `2^±SAFE_EXPONENT` are
+/// filtered scaled by a power of two: inside, no intermediate of the
+/// correction or the recursion can overflow or lose bits to underflow.
+const SAFE_EXPONENT: i32 = 500;
 
 /// How many times the upper band-limiting frequency `f2` the sampling rate
 /// must be at least (see [`Weighting::min_sampling_rate`]).
@@ -76,12 +81,20 @@ impl Weighting {
     /// Before the record the signal is zero (the filter starts at rest); past
     /// its end it is continued linearly from its last two samples.
     ///
+    /// A record whose largest magnitude is above `2^500` or below `2^-500` is
+    /// filtered scaled by a power of two (exact, the filter is linear) and
+    /// the output scaled back, so that samples up to `f64::MAX` give their
+    /// true weighted values, down to the subnormals.
+    ///
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] with `name: "signal"` for an empty signal,
     /// [`Error::NonFinite`] with `what: "signal"` at the first NaN or
     /// infinity, [`Error::SamplingRateTooLow`] when `fs` is below
-    /// [`Weighting::min_sampling_rate`] (or not finite and positive).
+    /// [`Weighting::min_sampling_rate`] (or not finite and positive),
+    /// [`Error::Unsupported`] when the weighted signal itself is beyond
+    /// `f64::MAX` (a record near `f64::MAX` at a frequency where the
+    /// weighting's gain exceeds 1).
     ///
     /// # Examples
     ///
@@ -110,11 +123,40 @@ impl Weighting {
         }
         let modal = block_diagonal(&self.state_space())?;
         let sampled = Sampled::new(&modal, 1.0 / fs, InputHold::Linear)?;
-        let corrected = interpolation_corrected(signal);
-        Ok(match modal.n_states() {
+        // The filter is linear: a record beyond 2^±SAFE_EXPONENT is run
+        // scaled by a power of two (exact) and the output scaled back.
+        let peak = signal.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let e = scale::exponent(peak);
+        let shift = if e > SAFE_EXPONENT {
+            e - SAFE_EXPONENT
+        } else if e < -SAFE_EXPONENT {
+            e
+        } else {
+            0
+        };
+        let scaled: Vec<f64>;
+        let input = if shift == 0 {
+            signal
+        } else {
+            scaled = signal.iter().map(|v| scale::ldexp(*v, -shift)).collect();
+            &scaled
+        };
+        let corrected = interpolation_corrected(input);
+        let mut out = match modal.n_states() {
             6 => run::<3>(&sampled, &modal.c, &corrected),
             _ => run::<4>(&sampled, &modal.c, &corrected),
-        })
+        };
+        if shift != 0 {
+            out.iter_mut().for_each(|y| *y = scale::ldexp(*y, shift));
+        }
+        match out.iter().position(|y| !y.is_finite()) {
+            Some(k) => Err(Error::Unsupported {
+                reason: format!(
+                    "the weighted signal overflows f64 at sample {k} (input peak {peak:e}); scale the record"
+                ),
+            }),
+            None => Ok(out),
+        }
     }
 }
 
