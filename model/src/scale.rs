@@ -37,6 +37,18 @@ pub(crate) fn exponent(x: f64) -> i32 {
     }
 }
 
+/// The mantissa and exponent of a finite nonzero `x`: `x = m · 2^e` with
+/// `1 <= |m| < 2`; `(x, 0)` for zero or a non-finite value.
+pub(crate) fn frexp(x: f64) -> (f64, i32) {
+    let e = exponent(x);
+    (ldexp(x, -e), e)
+}
+
+/// The square root of `m · 2^e` as a double (0 or ∞ when out of range).
+pub(crate) fn sqrt_scaled(m: f64, e: i32) -> f64 {
+    ldexp((m * f64::from(1 + e.rem_euclid(2))).sqrt(), e.div_euclid(2))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,5 +73,11 @@ mod tests {
         assert_eq!(ldexp(1.0, -1074).to_bits(), 5e-324_f64.to_bits());
         assert_eq!(ldexp(1.0, -1076).to_bits(), 0.0_f64.to_bits());
         assert_eq!(exponent(0.0), 0);
+        assert_eq!(frexp(-6.0), (-1.5, 2));
+        assert!(
+            (sqrt_scaled(1.5, 2001) / (1.5 * 2f64.powi(1001)).sqrt() / 2f64.powi(500) - 1.0).abs()
+                < 1e-15
+        );
+        assert!((sqrt_scaled(3.0, -2000) / 3f64.sqrt() / 2f64.powi(-1000) - 1.0).abs() < 1e-15);
     }
 }

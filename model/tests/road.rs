@@ -155,3 +155,188 @@ fn bad_roads_are_typed_errors() {
     assert!(Profile::shaped_samples(Iso8608::A, 0.0, 0.1, 10, 0).is_err());
     assert!(Iso8608::A.shaping_filter(-2.0, 0.01).is_err());
 }
+
+/// The reason of an `Error::Unsupported`, or a panic naming what came instead.
+fn unsupported<T: std::fmt::Debug>(r: Result<T, Error>) -> String {
+    match r {
+        Err(Error::Unsupported { reason }) => reason,
+        other => panic!("expected Error::Unsupported, got {other:?}"),
+    }
+}
+
+#[test]
+fn road_psds_are_finite_or_refused_by_name() {
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    // Gd(n) = Gd(n0) n0² / n²: 2.6e317 and 1.6e394 are beyond f64 (were Ok(inf))
+    let reason = unsupported(Iso8608::H.psd(1e-160));
+    assert!(
+        reason.contains("Gd(n) at n = 1e-160 cycle/m overflows f64"),
+        "{reason}"
+    );
+    let reason = unsupported(Iso8608::A.psd(1e-200));
+    assert!(reason.contains("overflows f64"), "{reason}");
+    // 1.6e-327 rounds to zero
+    let reason = unsupported(Iso8608::A.psd(1e160));
+    assert!(reason.contains("underflows f64"), "{reason}");
+    // (n / n0)² = 1e-310 is subnormal, Gd(n) = 1.6e305 is not
+    let g = Iso8608::A.psd(1e-156).unwrap();
+    assert!(rel(g, 16e-6 * 0.01 / 1e-156 / 1e-156) < 1e-15, "{g:e}");
+    // G(f) = Gd(n0) n0² V / f²: f / V = 1e-300 made Gd(f/V) overflow
+    let g = Iso8608::C.temporal_psd(1e300, 1.0).unwrap();
+    assert!(rel(g, 2.56e294) < 1e-15, "{g:e}");
+    let reason = unsupported(Iso8608::C.temporal_psd(10.0, 1e-300));
+    assert!(
+        reason.contains("road PSD G(f) at f = 1e-300 Hz and 1e1 m/s overflows"),
+        "{reason}"
+    );
+    // with a cut-off: (n_c V)² = 1e400 overflowed the denominator to a silent 0
+    let road = RoadInput::iso8608(Iso8608::C, 1e200)
+        .wheel("w", 0.0)
+        .with_cutoff(1.0);
+    for (f, exact) in [
+        (0.0, 2.56e-206),
+        (1e150, 2.56e-206),
+        (1e250, 2.56e-6 * 1e200 / 1e250 / 1e250),
+    ] {
+        let g = road.temporal_psd(f).unwrap();
+        assert!(rel(g, exact) < 1e-15, "{f:e}: {g:e} vs {exact:e}");
+    }
+    let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    assert!(unsupported(plain.temporal_psd(1e-300)).contains("overflows"));
+}
+
+#[test]
+fn profiles_on_extreme_bands_are_finite_or_refused() {
+    // A_k = n0 (2 Gd(n0) dn)^½ / n_k on n = 1e-200 .. 2e-200: Gd(n_k) overflowed
+    // and the variance was inf
+    let dn = 1e-201;
+    let p = Profile::sinusoids(Iso8608::C, 1e-200, 2e-200, dn, 1).unwrap();
+    let sum: f64 = (10..=20).map(|k| 1.0 / f64::from(k * k)).sum();
+    let exact = 256e-6 * 0.01 / dn * sum;
+    assert!(
+        (p.variance() / exact - 1.0).abs() < 1e-14,
+        "{:e}",
+        p.variance()
+    );
+    for (n, a) in p.frequencies().iter().zip(p.amplitudes()) {
+        let k = (n / dn).round();
+        let exact = 0.1 * (2.0 * 256e-6_f64).sqrt() / (k * dn.sqrt());
+        assert!((a / exact - 1.0).abs() < 1e-14, "{n:e}: {a:e}");
+    }
+    assert!(p.height(1e199).is_finite());
+    // a variance of about 1e319 cannot be held: refused, naming it
+    let reason = match Profile::sinusoids(Iso8608::H, 1e-320, 2e-320, 1e-321, 1) {
+        Err(Error::Unsupported { reason }) => reason,
+        other => panic!("{other:?}"),
+    };
+    assert!(reason.contains("variance overflows"), "{reason}");
+    // n_min / dn = inf: the grid cannot be formed (was one frequency of
+    // u64::MAX dn)
+    assert!(matches!(
+        Profile::sinusoids(Iso8608::C, 1e300, 1.000_000_1e300, 1e-300, 1),
+        Err(Error::InvalidArgument { name: "band", .. })
+    ));
+    assert!(matches!(
+        Profile::sinusoids(Iso8608::C, 1e17, 1e17 + 64.0, 1.0, 1),
+        Err(Error::InvalidArgument { name: "band", .. })
+    ));
+}
+
+#[test]
+fn shaped_samples_at_extreme_cutoffs_are_finite() {
+    // σ = (π Gd(n0) / 2)^½ n0 / n_c^½ = 6.4e158 at n_c = 1e-320 (σ² overflowed:
+    // [-inf, NaN, NaN]); the same seed gives σ ξ0 for every n_c
+    let c = 1e-320;
+    let z = Profile::shaped_samples(Iso8608::H, c, 0.1, 3, 1).unwrap();
+    let unit = Profile::shaped_samples(Iso8608::H, 1.0, 0.1, 3, 1).unwrap();
+    assert!(z.iter().all(|v| v.is_finite()), "{z:?}");
+    assert!((z[0] * c.sqrt() / unit[0] - 1.0).abs() < 1e-14, "{z:?}");
+    // the steps (about 0.07) are below the last bit of 6e158
+    assert!(z.iter().all(|v| (v / z[0] - 1.0).abs() < 1e-15));
+    // n_c dx = 1e-20: 1 - e^{-2x} cancelled to 0 and the profile stood still;
+    // the step gain is σ (2x)^½ ∝ dx^½, so a 4 times longer step is twice it
+    let step = |dx: f64| {
+        let z = Profile::shaped_samples(Iso8608::C, 1e-10, dx, 2, 5).unwrap();
+        z[1] - (-2.0 * PI * 1e-10 * dx).exp() * z[0]
+    };
+    let (short, long) = (step(1e-10), step(4e-10));
+    assert!(
+        short != 0.0 && (long / short - 2.0).abs() < 1e-5,
+        "{short:e} {long:e}"
+    );
+}
+
+#[test]
+fn overlapping_events_beyond_f64_are_refused() {
+    let road = RoadInput::events(10.0)
+        .wheel("w", 0.0)
+        .event(RoadEvent::Step {
+            height: 1e308,
+            start: 0.0,
+        })
+        .event(RoadEvent::Step {
+            height: 1e308,
+            start: 1.0,
+        });
+    // before the second step the sum is 1e308; after it, 2e308 (was Ok([[inf]]))
+    let z = road.event_displacements(&[0.05]).unwrap();
+    assert!((z[0][0] / 1e308 - 1.0).abs() < 1e-15);
+    let reason = unsupported(road.event_displacements(&[0.05, 0.2]));
+    assert!(
+        reason.contains("under wheel `w` at t = 0.2 s add up beyond f64::MAX"),
+        "{reason}"
+    );
+}
+
+mod ride_psd_extremes {
+    use super::unsupported;
+    use lumped_model::comfort::{Weighting, ride_psd};
+    use lumped_model::road::{Iso8608, RoadInput};
+    use lumped_model::{OutputMap, SecondOrderSystem};
+    use nalgebra::DMatrix;
+
+    fn body() -> SecondOrderSystem {
+        let mut z = OutputMap::zeros(1, 1, 1, 0);
+        z.q[(0, 0)] = 1.0;
+        SecondOrderSystem::new(
+            DMatrix::from_element(1, 1, 400.0),
+            DMatrix::from_element(1, 1, 1500.0),
+            DMatrix::from_element(1, 1, 20_000.0),
+        )
+        .unwrap()
+        .with_displacement_inputs(
+            ["road"],
+            DMatrix::from_element(1, 1, -20_000.0),
+            DMatrix::from_element(1, 1, -1500.0),
+        )
+        .unwrap()
+        .with_outputs(["z"], z)
+        .unwrap()
+    }
+
+    #[test]
+    fn ride_psds_are_finite_or_refused_by_name() {
+        let body = body();
+        let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+        // far below the body mode z follows the road: G(1e-300) = 2.56e595 (was Ok([inf]))
+        let reason = unsupported(ride_psd(&body, &road, "z", None, &[1e-300]));
+        assert!(reason.contains("1e-300"), "{reason}");
+        // Wk-weighted at 1e-100 Hz: |W|² = 4e-399 underflowed and G = 2.56e195,
+        // the product is 1e-203 (was Ok([0])). |H| = 1 to 1e-190 there.
+        let f = 1e-100;
+        let w = Weighting::Wk.response(f).norm();
+        let exact = (w * (2.56e-6 * 10.0_f64).sqrt() / f).powi(2);
+        let s = ride_psd(&body, &road, "z", Some(Weighting::Wk), &[f]).unwrap();
+        assert!(
+            exact > 0.0 && (s[0] / exact - 1.0).abs() < 1e-13,
+            "{:e} vs {exact:e}",
+            s[0]
+        );
+        // at 1e-200 Hz the weighted PSD (about 1e-403) is below f64: refused
+        let reason = unsupported(ride_psd(&body, &road, "z", Some(Weighting::Wk), &[1e-200]));
+        assert!(
+            reason.contains("output PSD at f = 1e-200 Hz underflows f64"),
+            "{reason}"
+        );
+    }
+}

@@ -135,13 +135,19 @@ impl<'a> Integrand<'a> {
     /// The one-sided output PSD at each of `f_hz` (Hz, each > 0):
     /// `|Σ_i H_i(jω) e^{-jωτ_i}|² G(f) |W(jω)|²`.
     fn psd(&self, f_hz: &[f64]) -> Result<Vec<f64>> {
-        self.spectrum(f_hz, true)
+        self.spectrum(f_hz, true, false)
     }
 
     /// The PSD with the cross-spectra of the wheels (`coherent`) or without
     /// them, `Σ_i |H_i|² G |W|²`: the average over the ripple `e^{-jω(τ_i - τ_k)}`
     /// that the tails far above `1/|τ_i - τ_k|` see.
-    fn spectrum(&self, f_hz: &[f64], coherent: bool) -> Result<Vec<f64>> {
+    ///
+    /// Formed as the square of the amplitude `|Σ_i ...| |W| G^½`, so that
+    /// `G` and `|W|²` may over- or underflow where the product does not; a
+    /// PSD beyond `f64::MAX` is [`Error::Unsupported`], and with `strict`
+    /// so is one that rounds to zero although no factor is zero (within an
+    /// integral such a value is negligible and kept).
+    fn spectrum(&self, f_hz: &[f64], coherent: bool, strict: bool) -> Result<Vec<f64>> {
         let omega: Vec<f64> = f_hz.iter().map(|f| 2.0 * PI * f).collect();
         let fr = self.channel.frequency_response(&omega)?;
         f_hz.iter()
@@ -157,13 +163,25 @@ impl<'a> Integrand<'a> {
                     };
                     h_i * Complex::from_polar(1.0, -w * wheel.delay)
                 });
-                let power = if coherent {
-                    terms.sum::<Complex<f64>>().norm_sqr()
+                let response = if coherent {
+                    terms.sum::<Complex<f64>>().norm()
                 } else {
-                    terms.map(|t| t.norm_sqr()).sum()
+                    terms.fold(0.0_f64, |r, t| r.hypot(t.norm()))
                 };
-                let weight = self.weighting.map_or(1.0, |wt| wt.response(f).norm_sqr());
-                Ok(power * self.road.temporal_psd(f)? * weight)
+                let weight = self.weighting.map_or(1.0, |wt| wt.response(f).norm());
+                let amplitude = response * weight * self.road.temporal_amplitude(f)?;
+                let psd = amplitude * amplitude;
+                let how = if !psd.is_finite() {
+                    "overflows"
+                } else if strict && psd == 0.0 && response > 0.0 {
+                    // |W| and G are positive at f > 0: a zero is underflow
+                    "underflows"
+                } else {
+                    return Ok(psd);
+                };
+                Err(Error::Unsupported {
+                    reason: format!("the output PSD at f = {f:e} Hz {how} f64"),
+                })
             })
             .collect()
     }
@@ -406,7 +424,7 @@ pub fn ride_rms<M: SecondOrderModel + ?Sized>(
 ) -> Result<f64> {
     let integrand = Integrand::new(model, road, output, weighting)?;
     let (variance, _) = integrate(&|f: &[f64]| integrand.psd(f), &|f: &[f64]| {
-        integrand.spectrum(f, false)
+        integrand.spectrum(f, false, false)
     })?;
     Ok(variance.max(0.0).sqrt())
 }
@@ -416,8 +434,13 @@ pub fn ride_rms<M: SecondOrderModel + ?Sized>(
 ///
 /// # Errors
 ///
-/// As [`ride_rms`], and [`Error::InvalidArgument`] for a frequency that is
-/// not positive and finite.
+/// As [`ride_rms`], [`Error::InvalidArgument`] for a frequency that is
+/// not positive and finite, and [`Error::Unsupported`] at a frequency where
+/// the PSD overflows `f64` or rounds to zero though the response is not
+/// zero. The PSD is formed as the square of `|Σ_i H_i e^{-jωτ_i}| |W| G^½`,
+/// so that the road PSD `G` (about `1/f²`) and the weighting `|W|²` (about
+/// `f⁴` at low frequency) may over- and underflow where their product does
+/// not.
 ///
 /// # Examples
 ///
@@ -455,5 +478,5 @@ pub fn ride_psd<M: SecondOrderModel + ?Sized>(
             reason: format!("frequencies must be positive and finite, got {f}"),
         });
     }
-    Integrand::new(model, road, output, weighting)?.psd(f_hz)
+    Integrand::new(model, road, output, weighting)?.spectrum(f_hz, true, true)
 }

@@ -3,7 +3,8 @@
 use std::f64::consts::PI;
 
 use super::Iso8608;
-use crate::{Error, Result, check};
+use super::iso8608::representable;
+use crate::{Error, Result, check, scale};
 
 /// A deterministic road event at distance `start` (m) along the road, of
 /// `height` (m) and `length` (m), as the road wheels meet it (the seed
@@ -298,12 +299,45 @@ impl RoadInput {
     /// wheel at `f_hz`: `Gd(f/V)/V`, or with the cut-off
     /// `Gd(n0) n0² V / (f² + (n_c V)²)`.
     ///
+    /// Formed on mantissas and exponents (`n_c V` and `f² + (n_c V)²` may
+    /// overflow where the PSD does not), like [`Iso8608::temporal_psd`].
+    ///
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] for a road without a random profile, an
     /// invalid road (see the type), or `f_hz` not positive and finite
-    /// (zero is allowed with a cut-off).
+    /// (zero is allowed with a cut-off); [`Error::Unsupported`] when the PSD
+    /// overflows `f64` or rounds to zero.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, road::{Iso8608, RoadInput}};
+    ///
+    /// // (n_c V)² = 1e400 overflows, the PSD 2.56e-6 · 1e200 / 1e400 does not
+    /// let road = RoadInput::iso8608(Iso8608::C, 1e200).wheel("w", 0.0).with_cutoff(1.0);
+    /// assert!((road.temporal_psd(0.0)? / 2.56e-206 - 1.0).abs() < 1e-15);
+    /// let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    /// assert!(matches!(plain.temporal_psd(1e-300), Err(Error::Unsupported { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn temporal_psd(&self, f_hz: f64) -> Result<f64> {
+        let scaled = self.scaled_psd(f_hz)?;
+        representable(scaled, || {
+            format!("the road PSD at f = {f_hz:e} Hz and {:e} m/s", self.speed)
+        })
+    }
+
+    /// `G(f)^½` (m/Hz^½), from the same mantissa and exponent as
+    /// [`RoadInput::temporal_psd`]: finite wherever the PSD is within
+    /// `(5e-324)² .. (1.8e308)²`, zero or infinite beyond.
+    pub(crate) fn temporal_amplitude(&self, f_hz: f64) -> Result<f64> {
+        let (m, e) = self.scaled_psd(f_hz)?;
+        Ok(scale::sqrt_scaled(m, e))
+    }
+
+    /// The temporal PSD as `(m, e)`, the value `m 2^e`.
+    fn scaled_psd(&self, f_hz: f64) -> Result<(f64, i32)> {
         self.checked()?;
         let Some(class) = self.class else {
             return Err(Error::InvalidArgument {
@@ -314,10 +348,24 @@ impl RoadInput {
         let v = self.speed;
         match self.cutoff {
             Some(c) if f_hz.is_finite() && f_hz >= 0.0 => {
-                Ok(class.gd_n0() * Iso8608::N0 * Iso8608::N0 * v
-                    / (f_hz * f_hz + (c * v) * (c * v)))
+                // h = (f² + (n_c V)²)^½ scaled by 2^-k, k the larger exponent
+                let (mc, ec) = scale::frexp(c);
+                let (mv, ev) = scale::frexp(v);
+                let (mcv, ecv) = (mc * mv, ec + ev);
+                let k = if f_hz > 0.0 {
+                    scale::exponent(f_hz).max(ecv)
+                } else {
+                    ecv
+                };
+                let h = scale::ldexp(f_hz, -k).hypot(scale::ldexp(mcv, ecv - k));
+                let (m, e) = class.level(v, h);
+                Ok((m, e - 2 * k))
             }
-            _ => class.temporal_psd(v, f_hz),
+            _ => {
+                check::positive("speed", v)?;
+                check::positive("f_hz", f_hz)?;
+                Ok(class.level(v, f_hz))
+            }
         }
     }
 
@@ -326,7 +374,9 @@ impl RoadInput {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidArgument`] for an invalid road or a non-finite time.
+    /// [`Error::InvalidArgument`] for an invalid road or a non-finite time;
+    /// [`Error::Unsupported`] when the heights of overlapping events add up
+    /// beyond `f64::MAX` (two steps of `1e308`), naming the wheel and time.
     pub fn event_displacements(&self, times: &[f64]) -> Result<Vec<Vec<f64>>> {
         self.checked()?;
         if let Some(t) = times.iter().find(|t| !t.is_finite()) {
@@ -335,18 +385,27 @@ impl RoadInput {
                 reason: format!("non-finite time {t}"),
             });
         }
-        Ok(self
-            .wheels
+        self.wheels
             .iter()
             .map(|w| {
                 times
                     .iter()
                     .map(|t| {
                         let x = self.speed * (t - w.delay);
-                        self.events.iter().map(|e| e.height_at(x)).sum()
+                        let z: f64 = self.events.iter().map(|e| e.height_at(x)).sum();
+                        if z.is_finite() {
+                            Ok(z)
+                        } else {
+                            Err(Error::Unsupported {
+                                reason: format!(
+                                    "the road events' heights under wheel `{}` at t = {t} s add up beyond f64::MAX",
+                                    w.input
+                                ),
+                            })
+                        }
                     })
                     .collect()
             })
-            .collect())
+            .collect()
     }
 }

@@ -1,6 +1,6 @@
 //! The road roughness classes of ISO 8608.
 
-use crate::{Result, StateSpace, check};
+use crate::{Error, Result, StateSpace, check, scale};
 use nalgebra::DMatrix;
 
 /// A road roughness class of ISO 8608:2016 (Table 1 / Annex C): the
@@ -88,24 +88,67 @@ impl Iso8608 {
 
     /// The displacement PSD `Gd(n)` (m³) at the spatial frequency `n` (cycle/m).
     ///
+    /// Formed as `Gd(n0) n0² / n²` on the mantissa and exponent of `n`, so
+    /// that every `n` whose PSD is a finite double gets it.
+    ///
     /// # Errors
     ///
-    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless `n` is positive and finite.
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless `n` is positive and finite;
+    /// [`Error::Unsupported`](crate::Error::Unsupported) when `Gd(n)` overflows `f64` (`n` below
+    /// about `1e-156` cycle/m) or rounds to zero (`n` above about `1e158`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, road::Iso8608};
+    ///
+    /// assert!((Iso8608::H.psd(1e-150)? / (262_144e-6 * 0.01 / 1e-300) - 1.0).abs() < 1e-15);
+    /// assert!(matches!(Iso8608::H.psd(1e-160), Err(Error::Unsupported { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn psd(self, n: f64) -> Result<f64> {
         check::positive("n", n)?;
-        Ok(self.gd_n0() * (n / Self::N0).powi(-2))
+        representable(self.level(1.0, n), || format!("Gd(n) at n = {n:e} cycle/m"))
+    }
+
+    /// `Gd(n0) n0² num / den²` as `(m, e)`, the value `m 2^e`, for positive
+    /// finite `num` and `den`: no intermediate over- or underflows.
+    pub(crate) fn level(self, num: f64, den: f64) -> (f64, i32) {
+        let (mn, en) = scale::frexp(num);
+        let (md, ed) = scale::frexp(den);
+        (
+            self.gd_n0() * Self::N0 * Self::N0 * mn / (md * md),
+            en - 2 * ed,
+        )
     }
 
     /// The temporal PSD `G(f) = Gd(f / V) / V` (m²/Hz) of the road height
     /// under a wheel at `speed` (m/s), at `f_hz`.
     ///
+    /// Formed as `Gd(n0) n0² V / f²` on mantissas and exponents, so that
+    /// `f / V` may over- or underflow where `G(f)` does not (at 1e300 m/s
+    /// and 1 Hz, `G = 2.56e294` for class C).
+    ///
     /// # Errors
     ///
-    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless `speed` and `f_hz` are positive and finite.
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) unless `speed` and `f_hz` are positive and finite;
+    /// [`Error::Unsupported`](crate::Error::Unsupported) when `G(f)` overflows `f64` or rounds to zero.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, road::Iso8608};
+    ///
+    /// assert!((Iso8608::C.temporal_psd(1e300, 1.0)? / 2.56e294 - 1.0).abs() < 1e-15);
+    /// assert!(matches!(Iso8608::C.temporal_psd(10.0, 1e-300), Err(Error::Unsupported { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn temporal_psd(self, speed: f64, f_hz: f64) -> Result<f64> {
         check::positive("speed", speed)?;
         check::positive("f_hz", f_hz)?;
-        Ok(self.psd(f_hz / speed)? / speed)
+        representable(self.level(speed, f_hz), || {
+            format!("the road PSD G(f) at f = {f_hz:e} Hz and {speed:e} m/s")
+        })
     }
 
     /// A shaping filter for stochastic simulation: the road height at speed
@@ -144,4 +187,20 @@ impl Iso8608 {
             DMatrix::zeros(1, 1),
         )
     }
+}
+
+/// `m 2^e`, or [`Error::Unsupported`] naming `what` when it overflows `f64`
+/// or rounds to zero (every PSD here is positive).
+pub(crate) fn representable(scaled: (f64, i32), what: impl Fn() -> String) -> Result<f64> {
+    let value = scale::ldexp(scaled.0, scaled.1);
+    let how = if !value.is_finite() {
+        "overflows"
+    } else if value == 0.0 {
+        "underflows"
+    } else {
+        return Ok(value);
+    };
+    Err(Error::Unsupported {
+        reason: format!("{} {how} f64", what()),
+    })
 }

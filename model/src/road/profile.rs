@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use super::Iso8608;
-use crate::{Error, Result};
+use crate::{Error, Result, scale};
 
 /// A road profile `z(x) = Σ_k A_k cos(2π n_k x + φ_k)` (m) on the grid
 /// `n_k = k Δn` inside a band `[n_min, n_max]` (cycle/m), with
@@ -67,22 +67,45 @@ impl SplitMix64 {
 /// Most sinusoids a profile may hold (the cost of a height is one cosine each).
 const MAX_SINUSOIDS: f64 = 1e7;
 
+/// Largest grid index `n / dn`: below it `k dn` is exact in `k`.
+const MAX_INDEX: f64 = 9_007_199_254_740_992.0;
+
 impl Profile {
     /// A profile of `class` on the band `[n_min, n_max]` (cycle/m) with
     /// spacing `dn`, phases from `seed`.
     ///
+    /// The amplitudes are formed as `A_k = n0 (2 Gd(n0) Δn)^½ / n_k`
+    /// (`(2 Gd(n_k) Δn)^½` without forming `Gd(n_k)`, which overflows on a
+    /// band near 1e-160 cycle/m), and the variance as a scaled sum of squares.
+    ///
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] unless `0 < n_min < n_max` and `dn > 0` are
-    /// finite, the band holds at least one grid frequency and at most 10⁷.
+    /// finite, the band holds at least one grid frequency and at most 10⁷,
+    /// and the grid indices `n / dn` are below `2^53` (exact);
+    /// [`Error::Unsupported`] when the variance overflows `f64` or rounds to
+    /// zero, or the sum of the amplitudes (the largest height) overflows.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, Profile};
+    ///
+    /// // a band near 1e-200 cycle/m: Gd(n) ≈ 1e395 overflows, the variance
+    /// // Σ Gd(n_k) dn = Gd(n0) n0² / dn Σ 1/k² (k = 10..=20) does not
+    /// let p = Profile::sinusoids(Iso8608::C, 1e-200, 2e-200, 1e-201, 1)?;
+    /// let exact = 256e-6 * 0.01 / 1e-201 * (10..=20).map(|k| 1.0 / f64::from(k * k)).sum::<f64>();
+    /// assert!((p.variance() / exact - 1.0).abs() < 1e-14);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn sinusoids(class: Iso8608, n_min: f64, n_max: f64, dn: f64, seed: u64) -> Result<Self> {
         let ok = [n_min, n_max, dn].iter().all(|v| v.is_finite() && *v > 0.0) && n_min < n_max;
         let (first, last) = ((n_min / dn).ceil(), (n_max / dn).floor());
-        if !ok || last < first || last - first + 1.0 > MAX_SINUSOIDS {
+        if !(ok && last >= first && last <= MAX_INDEX) || last - first + 1.0 > MAX_SINUSOIDS {
             return Err(Error::InvalidArgument {
                 name: "band",
                 reason: format!(
-                    "need 0 < n_min < n_max and dn > 0, finite, with 1 to 1e7 grid frequencies; got [{n_min}, {n_max}] step {dn}"
+                    "need 0 < n_min < n_max and dn > 0, finite, with 1 to 1e7 grid frequencies and n_max / dn below 2^53; got [{n_min}, {n_max}] step {dn}"
                 ),
             });
         }
@@ -90,19 +113,54 @@ impl Profile {
         let frequencies: Vec<f64> = (first as u64..=last as u64)
             .map(|k| k as f64 * dn)
             .collect();
-        let amplitudes = frequencies
-            .iter()
-            .map(|&n| Ok((2.0 * class.psd(n)? * dn).sqrt()))
-            .collect::<Result<Vec<f64>>>()?;
+        // A_k = (2 Gd(n0) n0² dn)^½ / n_k = n0 (2 Gd(n0))^½ dn^½ / n_k
+        let numerator = Iso8608::N0 * (2.0 * class.gd_n0()).sqrt() * dn.sqrt();
+        let amplitudes: Vec<f64> = frequencies.iter().map(|&n| numerator / n).collect();
         let phases = frequencies
             .iter()
             .map(|_| 2.0 * PI * rng.uniform())
             .collect();
-        Ok(Self {
+        let profile = Self {
             frequencies,
             amplitudes,
             phases,
-        })
+        };
+        let (m, e) = profile.scaled_variance();
+        let variance = scale::ldexp(m, e);
+        let largest = profile.amplitudes.iter().sum::<f64>();
+        let how = if !variance.is_finite() {
+            Some("its variance overflows f64")
+        } else if variance == 0.0 {
+            Some("its variance underflows f64")
+        } else if !largest.is_finite() {
+            Some("its heights (up to the sum of the amplitudes) overflow f64")
+        } else {
+            None
+        };
+        match how {
+            Some(how) => Err(Error::Unsupported {
+                reason: format!(
+                    "a profile of class {class:?} on [{n_min:e}, {n_max:e}] cycle/m step {dn:e}: {how}"
+                ),
+            }),
+            None => Ok(profile),
+        }
+    }
+
+    /// `Σ A_k² / 2` as `(m, e)`, the value `m 2^e`: the squares of the
+    /// amplitudes scaled by the largest one's power of two.
+    fn scaled_variance(&self) -> (f64, i32) {
+        let largest = self.amplitudes.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        let e = scale::exponent(largest);
+        let sum: f64 = self
+            .amplitudes
+            .iter()
+            .map(|a| {
+                let s = scale::ldexp(*a, -e);
+                s * s / 2.0
+            })
+            .sum();
+        (sum, 2 * e)
     }
 
     /// The height `z(x)` (m) at the distance `x` (m).
@@ -117,7 +175,8 @@ impl Profile {
 
     /// The variance `Σ A_k² / 2` of the profile (m²).
     pub fn variance(&self) -> f64 {
-        self.amplitudes.iter().map(|a| a * a / 2.0).sum()
+        let (m, e) = self.scaled_variance();
+        scale::ldexp(m, e)
     }
 
     /// The grid frequencies `n_k` (cycle/m).
@@ -140,7 +199,10 @@ impl Profile {
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] unless `cutoff` and `dx` are positive and
-    /// finite and `count` is at most 10⁹.
+    /// finite and `count` is at most 10⁹. Every such input gives finite
+    /// samples: `σ` and the step's gain are formed so that neither
+    /// overflows nor underflows (`σ` is at most about `3e160`, at the
+    /// smallest cut-off).
     ///
     /// # Examples
     ///
@@ -168,17 +230,34 @@ impl Profile {
                 ),
             });
         }
-        let sigma = (PI * class.gd_n0() * Iso8608::N0 * Iso8608::N0 / (2.0 * cutoff)).sqrt();
-        let decay = (-2.0 * PI * cutoff * dx).exp();
-        let kick = sigma * (1.0 - decay * decay).sqrt();
+        // σ = (π Gd(n0) / 2)^½ n0 / n_c^½, without forming Gd(n0) n0² / n_c
+        // (which overflows for n_c near 1e-320)
+        let sigma = (PI * class.gd_n0() / 2.0).sqrt() * Iso8608::N0 / cutoff.sqrt();
+        let x = 2.0 * PI * cutoff * dx;
+        let decay = (-x).exp();
+        // σ (1 - e^{-2x})^½: from expm1 (1 - e^{-2x} cancels for a small x),
+        // and for an x below the normal range from its limit σ (2x)^½, in
+        // which n_c cancels: π n0 (2 Gd(n0) dx)^½
+        let kick = if 2.0 * x >= f64::MIN_POSITIVE {
+            sigma * (-(-2.0 * x).exp_m1()).sqrt()
+        } else {
+            PI * Iso8608::N0 * (2.0 * class.gd_n0()).sqrt() * dx.sqrt()
+        };
         let mut rng = SplitMix64::new(seed);
         let mut z = sigma * rng.normal();
-        Ok((0..count)
+        let samples: Vec<f64> = (0..count)
             .map(|_| {
                 let now = z;
                 z = decay * z + kick * rng.normal();
                 now
             })
-            .collect())
+            .collect();
+        // |z| stays within a few σ <= 3e160: a guard, not an expected case
+        match samples.iter().position(|v| !v.is_finite()) {
+            Some(k) => Err(Error::Unsupported {
+                reason: format!("the shaped profile overflows f64 at sample {k}"),
+            }),
+            None => Ok(samples),
+        }
     }
 }
