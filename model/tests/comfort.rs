@@ -537,3 +537,40 @@ fn weightings_filter_records_up_to_f64_max() {
         assert!(worst < tol, "{s:e}: {worst:e}");
     }
 }
+
+#[test]
+fn guidance_values_beyond_f64_are_refused_by_name() {
+    use lumped_model::comfort::{AxisFactors, DailyExposure};
+    let seated = AxisFactors::HEALTH_SEATED;
+    // 1.4 * 1.5e308 overflowed: Ok(inf) and, for the VDV, Ok(NaN)
+    let reason = unsupported(seated.vector_sum([1.5e308, 1.5e308, 0.0]));
+    assert!(reason.contains("the vector sum overflows f64"), "{reason}");
+    let reason = unsupported(seated.vector_sum_vdv([1.5e308; 3]));
+    assert!(
+        reason.contains("the VDV vector sum overflows f64"),
+        "{reason}"
+    );
+    // representable sums near the top and the bottom of the range
+    let a = AxisFactors::COMFORT_SEAT
+        .vector_sum([1e308, 1e308, 0.0])
+        .unwrap();
+    assert!((a / (2f64.sqrt() * 1e308) - 1.0).abs() < 1e-15, "{a:e}");
+    let tiny = AxisFactors {
+        x: 1e-200,
+        y: 1e-200,
+        z: 1e-200,
+    };
+    let v = tiny.vector_sum_vdv([1e-100, 1e-100, 0.0]).unwrap();
+    assert!(
+        (v / (2f64.powf(0.25) * 1e-300) - 1.0).abs() < 1e-15,
+        "{v:e}"
+    );
+    let reason = unsupported(tiny.vector_sum([1e-200, 0.0, 0.0]));
+    assert!(reason.contains("the vector sum underflows f64"), "{reason}");
+    // A(8) = a_w (T / 8 h)^½
+    let reason = unsupported(DailyExposure::a8(1.5e308, 24.0));
+    assert!(reason.contains("the A(8) overflows f64"), "{reason}");
+    let reason = unsupported(DailyExposure::a8(1e-320, 1e-10));
+    assert!(reason.contains("the A(8) underflows f64"), "{reason}");
+    assert!((DailyExposure::a8(1e300, 2.0).unwrap() / 0.5e300 - 1.0).abs() < 1e-15);
+}

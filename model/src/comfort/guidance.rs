@@ -1,7 +1,7 @@
 //! What a weighted value means: comfort reactions, health guidance, the EU
 //! daily exposure values, and the vector sum over axes.
 
-use crate::{Error, Result};
+use crate::{Error, Result, scale};
 
 /// Fails unless a daily exposure time lies in (0, 24] h.
 fn checked_hours(hours: f64) -> Result<()> {
@@ -13,6 +13,21 @@ fn checked_hours(hours: f64) -> Result<()> {
             reason: format!("daily exposure must lie in (0, 24] h, got {hours}"),
         })
     }
+}
+
+/// `value`, or [`Error::Unsupported`] naming `what` when it overflowed or
+/// rounded to zero (`nonzero`: the true value is not zero).
+fn representable(what: &str, value: f64, nonzero: bool) -> Result<f64> {
+    let how = if !value.is_finite() {
+        "overflows"
+    } else if nonzero && value == 0.0 {
+        "underflows"
+    } else {
+        return Ok(value);
+    };
+    Err(Error::Unsupported {
+        reason: format!("the {what} {how} f64"),
+    })
 }
 
 fn checked_value(name: &'static str, value: f64) -> Result<()> {
@@ -239,11 +254,12 @@ impl DailyExposure {
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] unless `a_w` is finite and non-negative
-    /// and `hours` in (0, 24].
+    /// and `hours` in (0, 24]; [`Error::Unsupported`] when `A(8)` overflows
+    /// `f64` (`a_w` near `f64::MAX` over more than 8 h) or rounds to zero.
     pub fn a8(a_w: f64, hours: f64) -> Result<f64> {
         checked_value("a_w", a_w)?;
         checked_hours(hours)?;
-        Ok(a_w * (hours / 8.0).sqrt())
+        representable("A(8)", a_w * (hours / 8.0).sqrt(), a_w > 0.0)
     }
 
     fn level(value: f64, action: f64, limit: f64) -> EuLevel {
@@ -315,24 +331,45 @@ impl AxisFactors {
         z: 1.0,
     };
 
-    fn checked(&self, values: [f64; 3]) -> Result<[f64; 3]> {
+    /// The terms `k_i v_i` as `(s_i, e)`, `k_i v_i = s_i 2^e`, formed on
+    /// mantissas and exponents so that no product over- or underflows; the
+    /// largest `s_i` lies in `[1, 4)` (all zero for a zero sum).
+    fn checked(&self, values: [f64; 3]) -> Result<([f64; 3], i32)> {
         for v in values {
             checked_value("values", v)?;
         }
         for k in [self.x, self.y, self.z] {
             checked_value("factors", k)?;
         }
-        Ok([self.x * values[0], self.y * values[1], self.z * values[2]])
+        let terms: [(f64, i32); 3] = std::array::from_fn(|i| {
+            let k = [self.x, self.y, self.z][i];
+            let ((mk, ek), (mv, ev)) = (scale::frexp(k), scale::frexp(values[i]));
+            (mk * mv, ek + ev)
+        });
+        let e = terms
+            .iter()
+            .filter(|(m, _)| *m != 0.0)
+            .map(|(_, e)| *e)
+            .max()
+            .unwrap_or(0);
+        Ok((terms.map(|(m, ei)| scale::ldexp(m, ei - e)), e))
     }
 
     /// `a_v = (k_x² a_wx² + k_y² a_wy² + k_z² a_wz²)^½` (ISO 2631-1:1997, eq. 10).
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidArgument`] for a negative or non-finite value or factor.
+    /// [`Error::InvalidArgument`] for a negative or non-finite value or
+    /// factor; [`Error::Unsupported`] when the sum overflows `f64` or rounds
+    /// to zero though a term is not zero (each `k_i a_wi` is formed without
+    /// over- or underflow, so only a sum that `f64` cannot hold is refused).
     pub fn vector_sum(&self, rms: [f64; 3]) -> Result<f64> {
-        let [x, y, z] = self.checked(rms)?;
-        Ok(x.hypot(y).hypot(z))
+        let ([x, y, z], e) = self.checked(rms)?;
+        representable(
+            "vector sum",
+            scale::ldexp(x.hypot(y).hypot(z), e),
+            x > 0.0 || y > 0.0 || z > 0.0,
+        )
     }
 
     /// The total VDV `(Σ (k_i VDV_i)⁴)^¼` (ISO 2631-1:1997, 7.2.3 applied to VDV).
@@ -341,12 +378,13 @@ impl AxisFactors {
     ///
     /// As [`AxisFactors::vector_sum`].
     pub fn vector_sum_vdv(&self, vdv: [f64; 3]) -> Result<f64> {
-        let [x, y, z] = self.checked(vdv)?;
-        let m = x.max(y).max(z);
-        if m == 0.0 {
-            return Ok(0.0);
-        }
-        // scaled by the largest so that the fourth powers cannot overflow
-        Ok(m * ((x / m).powi(4) + (y / m).powi(4) + (z / m).powi(4)).powf(0.25))
+        let ([x, y, z], e) = self.checked(vdv)?;
+        // scaled by a power of two so that the fourth powers cannot overflow
+        let root = (x.powi(4) + y.powi(4) + z.powi(4)).powf(0.25);
+        representable(
+            "VDV vector sum",
+            scale::ldexp(root, e),
+            x > 0.0 || y > 0.0 || z > 0.0,
+        )
     }
 }
