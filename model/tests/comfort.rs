@@ -574,3 +574,33 @@ fn guidance_values_beyond_f64_are_refused_by_name() {
     assert!(reason.contains("the A(8) underflows f64"), "{reason}");
     assert!((DailyExposure::a8(1e300, 2.0).unwrap() / 0.5e300 - 1.0).abs() < 1e-15);
 }
+
+#[test]
+fn weighting_responses_are_finite_at_every_finite_frequency() {
+    // s² overflowed beyond 1e154 rad/s: (inf + ...) / (inf + ...) = NaN
+    for w in Weighting::ALL {
+        for k in -300..=300 {
+            let f = 10f64.powi(k);
+            let h = w.response(f);
+            assert!(
+                h.re.is_finite() && h.im.is_finite(),
+                "{w:?} at {f:e} Hz: {h}"
+            );
+        }
+    }
+    // Wj far above its band: Hh, Hs -> 1, Hl -> -ω2²/ω², |W| = (f2/f)²
+    let h = Weighting::Wj.response(1e155).norm();
+    assert!((h / 1e-306 - 1.0).abs() < 1e-12, "{h:e}");
+    // Wk: Ht -> ω4² / (ω3 s) too, |W| = (f2/f)² f4² / (f3 f) = 1.25e5 / f³
+    let h = Weighting::Wk.response(1e100).norm();
+    assert!((h / 1.25e-295 - 1.0).abs() < 1e-12, "{h:e}");
+    // the two forms of a factor meet at |s| = 1e50 rad/s
+    let f = 1e50 / (2.0 * PI);
+    for w in Weighting::ALL {
+        let (below, above) = (w.response(f * (1.0 - 1e-15)), w.response(f * (1.0 + 1e-15)));
+        assert!(
+            (below - above).norm() <= 1e-14 * below.norm(),
+            "{w:?}: {below} {above}"
+        );
+    }
+}

@@ -89,11 +89,24 @@ pub(super) struct Section {
     pub(super) den: [f64; 2],
 }
 
+/// Above this `|s|` (rad/s) a factor is evaluated in `1/s`: `s²` would
+/// overflow beyond about `1e154`, and the two forms agree to rounding here.
+const LARGE_S: f64 = 1e50;
+
 impl Section {
     fn at(&self, s: Complex<f64>) -> Complex<f64> {
         let [b2, b1, b0] = self.num;
         let [a1, a0] = self.den;
-        (s * s * b2 + s * b1 + b0) / (s * s + s * a1 + a0)
+        if s.norm() <= LARGE_S {
+            (s * s * b2 + s * b1 + b0) / (s * s + s * a1 + a0)
+        } else {
+            // numerator and denominator divided by s² (r² may underflow to 0,
+            // where it is negligible)
+            // 1/s = conj(s) / |s|², without forming |s|² (inv() does)
+            let n = s.norm();
+            let r = s.conj().unscale(n).unscale(n);
+            (r * r * b0 + r * b1 + b2) / (r * r * a0 + r * a1 + 1.0)
+        }
     }
 }
 
@@ -192,7 +205,9 @@ impl Weighting {
     /// The complex value of the analog weighting at `f_hz` (`W(j 2π f)`,
     /// dimensionless, acceleration in and weighted acceleration out).
     ///
-    /// A non-finite `f_hz` gives a non-finite value.
+    /// A non-finite `f_hz` gives a non-finite value; every finite one a
+    /// finite value (far above the band, the factors are evaluated in
+    /// `1/s`, so `s²` does not overflow; a modulus below `f64`'s range is 0).
     ///
     /// # Examples
     ///
