@@ -195,3 +195,412 @@ fn bad_signals_and_rates_are_typed_errors() {
     assert!(ToneBurst::whole_body(Some(1)).samples(0.0).is_err());
     assert!(ToneBurst::motion_sickness(f64::NAN).samples(10.0).is_err());
 }
+
+/// ISO 2631-1 eq. (2) for the piecewise-constant record (sample `k` held
+/// over `[k/fs, (k+1)/fs)`), from the cumulative integral `C(t) = ∫₀^t a²`,
+/// linear between the sample edges: `[(C(t0) - C(t0 - τ)) / τ]^½` at
+/// `t0 = (k+1)/fs`, `C = 0` before the record.
+fn linear_running_reference(x: &[f64], fs: f64, tau: f64) -> Vec<f64> {
+    let mut c = vec![0.0];
+    for v in x {
+        c.push(c[c.len() - 1] + v * v / fs);
+    }
+    let at = |t: f64| -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let j = (t * fs).floor() as usize;
+        c[j] + (t * fs - j as f64) * x[j] * x[j] / fs
+    };
+    (0..x.len())
+        .map(|k| {
+            let t0 = (k + 1) as f64 / fs;
+            ((c[k + 1] - at(t0 - tau)) / tau).sqrt()
+        })
+        .collect()
+}
+
+/// A deterministic record with shocks and a slow swell (an LCG's noise).
+fn test_record(n: usize) -> Vec<f64> {
+    let mut state = 12_345_u64;
+    (0..n)
+        .map(|k| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let noise = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            let shock = if k % 97 == 13 { 6.0 } else { 0.0 };
+            noise + shock + (k as f64 * 0.01).sin()
+        })
+        .collect()
+}
+
+#[test]
+fn the_linear_running_rms_integrates_over_exactly_tau() {
+    // a constant 1 m/s² reads 1 whatever τ fs (the cases: 1.0911,
+    // 1.0954, 1.1547, 0.9995 before, from round(τ fs) samples over τ fs)
+    for (fs, tau) in [
+        (2.52_f64, 1.0_f64),
+        (10.0, 0.25),
+        (3.0, 0.5),
+        (400.4, 1.0),
+        (1000.0, 1.0),
+        (8000.0, 0.125),
+        (0.5, 1.0), // τ fs = 0.5: half of the latest sample
+    ] {
+        let n = (10.0 * tau * fs).ceil() as usize + 5;
+        // τ = 1 s is the default (and the only way to τ fs < 1)
+        let e = Exposure::new(&vec![1.0; n], fs).unwrap();
+        let e = if (tau - 1.0).abs() < f64::EPSILON {
+            e
+        } else {
+            e.with_integration_time(tau).unwrap()
+        };
+        let mtvv = e.mtvv(RunningRms::Linear);
+        assert!((mtvv - 1.0).abs() < 1e-14, "fs {fs}, tau {tau}: {mtvv}");
+        let ratio = e.mtvv_ratio(RunningRms::Linear).unwrap();
+        assert!((ratio - 1.0).abs() < 1e-14, "fs {fs}, tau {tau}: {ratio}");
+    }
+    // against the cumulative integral, whole and fractional τ fs
+    let x = test_record(700);
+    for (fs, tau) in [
+        (100.0, 0.25),
+        (100.0, 0.255),
+        (2.52, 1.0),
+        (3.0, 0.5),
+        (10.0, 0.25),
+        (400.4, 1.0),
+        (7.0, 1.0 / 7.0),
+        (1000.0, 1.0), // longer than the record: the integral from 0 throughout
+    ] {
+        let e = Exposure::new(&x, fs)
+            .unwrap()
+            .with_integration_time(tau)
+            .unwrap();
+        let ours = e.running_rms(RunningRms::Linear);
+        let reference = linear_running_reference(&x, fs, tau);
+        // compared in a², relative to the whole integral over τ (the
+        // reference's differences of a cumulative sum round to that)
+        let whole = x.iter().map(|v| v * v).sum::<f64>() / fs / tau;
+        let worst = ours
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a * a - b * b).abs() / whole)
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-14, "fs {fs}, tau {tau}: {worst:e}");
+        let mtvv = reference.iter().fold(0.0_f64, |m, v| m.max(*v));
+        assert!((e.mtvv(RunningRms::Linear) / mtvv - 1.0).abs() < 1e-13);
+        assert!((e.mtvv_ratio(RunningRms::Linear).unwrap() - mtvv / e.rms()).abs() < 1e-12);
+    }
+    // the same convention as rms: over the whole record the running value is a_w
+    for fs in [100.0, 2.52, 400.4] {
+        let e = Exposure::new(&x, fs).unwrap();
+        let whole = e.duration();
+        let r = e.with_integration_time(whole).unwrap();
+        let last = r.running_rms(RunningRms::Linear)[x.len() - 1];
+        assert!(
+            (last / r.rms() - 1.0).abs() < 1e-14,
+            "fs {fs}: {last} vs {}",
+            r.rms()
+        );
+    }
+}
+
+#[test]
+fn the_additional_methods_follow_the_exact_running_rms() {
+    // [1, 1, 0, 0] at 3 Hz, τ = 0.5 s (1.5 samples): MTVV = 1 (one sample
+    // and half of the other, over 1.5), a_w = 1/√2, ratio √2 < 1.5. Two whole
+    // samples over 1.5 made it 1.1547 √2 = 1.633 and called for the method.
+    let e = Exposure::new(&[1.0, 1.0, 0.0, 0.0], 3.0)
+        .unwrap()
+        .with_integration_time(0.5)
+        .unwrap();
+    assert!((e.mtvv(RunningRms::Linear) - 1.0).abs() < 1e-15);
+    let ratio = e.mtvv_ratio(RunningRms::Linear).unwrap();
+    assert!((ratio - 2f64.sqrt()).abs() < 1e-15, "{ratio}");
+    assert!(!e.additional_methods().mtvv);
+    // one more zero sample: √(5/2) = 1.58 > 1.5, the method is called for
+    let e = Exposure::new(&[1.0, 1.0, 0.0, 0.0, 0.0], 3.0)
+        .unwrap()
+        .with_integration_time(0.5)
+        .unwrap();
+    assert!((e.mtvv_ratio(RunningRms::Linear).unwrap() - 2.5f64.sqrt()).abs() < 1e-15);
+    assert!(e.additional_methods().mtvv);
+}
+
+#[test]
+fn the_exponential_running_rms_has_no_bias_at_fractional_tau_fs() {
+    // constant 1 from rest: 1 - e^{-t0/τ} at t0 = (k+1)/fs, exactly eq. (3)
+    // for the held samples, whole or fractional τ fs
+    for (fs, tau) in [
+        (2.52_f64, 1.0_f64),
+        (3.0, 0.5),
+        (400.4, 1.0),
+        (1000.0, 0.125),
+    ] {
+        let n = (8.0 * tau * fs).ceil() as usize;
+        let e = Exposure::new(&vec![1.0; n], fs)
+            .unwrap()
+            .with_integration_time(tau)
+            .unwrap();
+        for (k, r) in e.running_rms(RunningRms::Exponential).iter().enumerate() {
+            let t0 = (k + 1) as f64 / fs;
+            let exact = (1.0 - (-t0 / tau).exp()).sqrt();
+            assert!(
+                (r - exact).abs() < 1e-14,
+                "fs {fs}, tau {tau}, k {k}: {r} vs {exact}"
+            );
+        }
+    }
+    // a long τ: 1 - α from expm1, not 1 - e^{-x} (which loses ~1e-10 here)
+    let fs = 1e6;
+    let e = Exposure::new(&[1.0; 10], fs)
+        .unwrap()
+        .with_integration_time(1.0)
+        .unwrap();
+    let r = e.running_rms(RunningRms::Exponential)[0];
+    let exact = (-(-1e-6_f64).exp_m1()).sqrt();
+    assert!((r / exact - 1.0).abs() < 1e-15, "{r} vs {exact}");
+}
+
+/// The reason of an `Error::Unsupported`, or a panic naming what came instead.
+fn unsupported<T: std::fmt::Debug>(r: Result<T, Error>) -> String {
+    match r {
+        Err(Error::Unsupported { reason }) => reason,
+        other => panic!("expected Error::Unsupported, got {other:?}"),
+    }
+}
+
+#[test]
+fn exposures_of_tiny_and_huge_records_are_exact() {
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    // [1e-90; 2] at 100 Hz: VDV = 1e-90 (2/100)^¼ = 3.76e-91 (was 0: the
+    // fourth powers underflowed); [1e-170; 2]: a_w = 1e-170 (was 0, and no
+    // crest factor); [1e160; 2]: representable values (was refused)
+    for a in [1e-90, 1e-170, 1e160, 1e-300, 1e300] {
+        let e = Exposure::new(&[a, -a], 100.0).unwrap();
+        assert!(rel(e.rms(), a) < 1e-15, "{a}: rms {}", e.rms());
+        assert!(
+            rel(e.vdv(), a * 0.02_f64.powf(0.25)) < 1e-15,
+            "{a}: vdv {}",
+            e.vdv()
+        );
+        assert!(
+            rel(e.msdv(), a * 0.02_f64.sqrt()) < 1e-15,
+            "{a}: msdv {}",
+            e.msdv()
+        );
+        assert!(rel(e.crest_factor().unwrap(), 1.0) < 1e-15);
+        // τ = 1 s at 100 Hz: the whole 0.02 s record over 1 s
+        assert!(rel(e.mtvv(RunningRms::Linear), a * 0.02_f64.sqrt()) < 1e-15);
+        assert!(rel(e.vdv_ratio().unwrap(), 1.0) < 1e-15);
+    }
+    assert!(
+        (Exposure::new(&[1e-90; 2], 100.0).unwrap().vdv() - 3.760_603_093_086_394e-91).abs()
+            < 1e-105
+    );
+    // a subnormal record: the values as exact as the subnormal grid allows
+    let e = Exposure::new(&[1e-320; 4], 100.0).unwrap();
+    assert_eq!(e.rms().to_bits(), 1e-320_f64.to_bits());
+    assert!(rel(e.vdv(), 1e-320 * 0.04_f64.powf(0.25)) < 2e-3);
+    // every value of a scaled record is the scaled value of the record
+    let x = test_record(3000);
+    let base = Exposure::new(&x, 400.4).unwrap();
+    for s in [1e-250, 1e-200, 1e200, 1e250] {
+        let y: Vec<f64> = x.iter().map(|v| v * s).collect();
+        let e = Exposure::new(&y, 400.4).unwrap();
+        for (what, ours, exact) in [
+            ("rms", e.rms(), base.rms() * s),
+            ("vdv", e.vdv(), base.vdv() * s),
+            ("msdv", e.msdv(), base.msdv() * s),
+            ("peak", e.peak(), base.peak() * s),
+            (
+                "mtvv",
+                e.mtvv(RunningRms::Linear),
+                base.mtvv(RunningRms::Linear) * s,
+            ),
+            (
+                "mtvv exp",
+                e.mtvv(RunningRms::Exponential),
+                base.mtvv(RunningRms::Exponential) * s,
+            ),
+            (
+                "crest",
+                e.crest_factor().unwrap(),
+                base.crest_factor().unwrap(),
+            ),
+            (
+                "vdv ratio",
+                e.vdv_ratio().unwrap(),
+                base.vdv_ratio().unwrap(),
+            ),
+            (
+                "mtvv ratio",
+                e.mtvv_ratio(RunningRms::Linear).unwrap(),
+                base.mtvv_ratio(RunningRms::Linear).unwrap(),
+            ),
+        ] {
+            assert!(
+                ours.is_finite() && rel(ours, exact) < 1e-13,
+                "{s:e} {what}: {ours:e} vs {exact:e}"
+            );
+        }
+        assert_eq!(e.additional_methods(), base.additional_methods());
+    }
+}
+
+#[test]
+fn exposures_that_f64_cannot_hold_are_refused_by_name() {
+    // VDV = 1e300 (2e300)^¼ overflows
+    let reason = unsupported(Exposure::new(&[1e300; 2], 1e-300));
+    assert!(reason.contains("VDV of the record overflows"), "{reason}");
+    // VDV = 1.2e305 is representable, MSDV = 1e300 (2e20)^½ is not
+    let reason = unsupported(Exposure::new(&[1e300; 2], 1e-20));
+    assert!(reason.contains("MSDV of the record overflows"), "{reason}");
+    // VDV = 1e-300 (2e-300)^¼ = 1.2e-375 rounds to zero
+    let reason = unsupported(Exposure::new(&[1e-300; 2], 1e300));
+    assert!(reason.contains("VDV of the record underflows"), "{reason}");
+    // the running r.m.s. over a window of 1e300 samples of 1e-200 m/s²
+    let e = Exposure::new(&[1e-200; 2], 1e10).unwrap();
+    let reason = unsupported(e.with_integration_time(1e290));
+    assert!(
+        reason.contains("running r.m.s. of the record underflows"),
+        "{reason}"
+    );
+}
+
+#[test]
+fn weightings_filter_records_up_to_f64_max() {
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(f64::MIN_POSITIVE);
+    let fs = 1000.0;
+    // [MAX, -MAX, MAX] gave Ok([NaN, NaN, NaN]), [1e308, 1e308] Ok([3.9e290, -inf]):
+    // the five-tap correction and the end continuation overflowed. The
+    // filter is linear: the output is that of the record scaled by 2^-600
+    // (filtered without any scaling), scaled back.
+    for x in [
+        vec![f64::MAX, -f64::MAX, f64::MAX],
+        vec![1e308, 1e308],
+        vec![1e308; 50],
+        vec![-f64::MAX, 0.0, 3.0, f64::MAX, 1e-300],
+    ] {
+        for w in [Weighting::Wk, Weighting::Wd, Weighting::Wb] {
+            let y = w.filter(&x, fs).unwrap();
+            let small: Vec<f64> = x.iter().map(|v| v * 2f64.powi(-600)).collect();
+            let reference: Vec<f64> = w
+                .filter(&small, fs)
+                .unwrap()
+                .iter()
+                .map(|v| v * 2f64.powi(600))
+                .collect();
+            assert!(y.iter().all(|v| v.is_finite()), "{w:?} {x:?}: {y:?}");
+            for (a, b) in y.iter().zip(&reference) {
+                assert!(rel(*a, *b) < 1e-15, "{w:?} {x:?}: {a:e} vs {b:e}");
+            }
+        }
+    }
+    // a 6.17 Hz sine (where |Wk| = 1.0545 is largest) of amplitude 0.9 MAX:
+    // its weighted amplitude 0.949 MAX is representable and comes out
+    let f = 6.17;
+    let sine = |amplitude: f64| -> Vec<f64> {
+        (0..20_000)
+            .map(|k| amplitude * (2.0 * PI * f * k as f64 / fs).sin())
+            .collect()
+    };
+    let y = Weighting::Wk.filter(&sine(0.9 * f64::MAX), fs).unwrap();
+    let peak = y[10_000..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let exact = 0.9 * Weighting::Wk.response(f).norm();
+    assert!((peak / f64::MAX / exact - 1.0).abs() < 1e-4, "{peak:e}");
+    // at 0.99 MAX the weighted sine (1.044 MAX) is not: a typed error
+    match Weighting::Wk.filter(&sine(0.99 * f64::MAX), fs) {
+        Err(Error::Unsupported { reason }) => {
+            assert!(
+                reason.contains("weighted signal overflows f64 at sample"),
+                "{reason}"
+            );
+        }
+        other => panic!("expected Error::Unsupported, got {other:?}"),
+    }
+    // tiny records, subnormals included: the scaled output of the unit record
+    let unit = sine(1.0);
+    let base = Weighting::Wk.filter(&unit, fs).unwrap();
+    for s in [1e-200, 1e-300, 2f64.powi(-1040)] {
+        let x: Vec<f64> = unit.iter().map(|v| v * s).collect();
+        let y = Weighting::Wk.filter(&x, fs).unwrap();
+        let scale = base.iter().fold(0.0_f64, |m, v| m.max(v.abs())) * s;
+        let worst = y
+            .iter()
+            .zip(&base)
+            .map(|(a, b)| (a - b * s).abs() / scale)
+            .fold(0.0, f64::max);
+        // 2^-1040 leaves the record 34 bits of the subnormal grid
+        let tol = if s < f64::MIN_POSITIVE { 1e-9 } else { 1e-14 };
+        assert!(worst < tol, "{s:e}: {worst:e}");
+    }
+}
+
+#[test]
+fn guidance_values_beyond_f64_are_refused_by_name() {
+    use lumped_model::comfort::{AxisFactors, DailyExposure};
+    let seated = AxisFactors::HEALTH_SEATED;
+    // 1.4 * 1.5e308 overflowed: Ok(inf) and, for the VDV, Ok(NaN)
+    let reason = unsupported(seated.vector_sum([1.5e308, 1.5e308, 0.0]));
+    assert!(reason.contains("the vector sum overflows f64"), "{reason}");
+    let reason = unsupported(seated.vector_sum_vdv([1.5e308; 3]));
+    assert!(
+        reason.contains("the VDV vector sum overflows f64"),
+        "{reason}"
+    );
+    // representable sums near the top and the bottom of the range
+    let a = AxisFactors::COMFORT_SEAT
+        .vector_sum([1e308, 1e308, 0.0])
+        .unwrap();
+    assert!((a / (2f64.sqrt() * 1e308) - 1.0).abs() < 1e-15, "{a:e}");
+    let tiny = AxisFactors {
+        x: 1e-200,
+        y: 1e-200,
+        z: 1e-200,
+    };
+    let v = tiny.vector_sum_vdv([1e-100, 1e-100, 0.0]).unwrap();
+    assert!(
+        (v / (2f64.powf(0.25) * 1e-300) - 1.0).abs() < 1e-15,
+        "{v:e}"
+    );
+    let reason = unsupported(tiny.vector_sum([1e-200, 0.0, 0.0]));
+    assert!(reason.contains("the vector sum underflows f64"), "{reason}");
+    // A(8) = a_w (T / 8 h)^½
+    let reason = unsupported(DailyExposure::a8(1.5e308, 24.0));
+    assert!(reason.contains("the A(8) overflows f64"), "{reason}");
+    let reason = unsupported(DailyExposure::a8(1e-320, 1e-10));
+    assert!(reason.contains("the A(8) underflows f64"), "{reason}");
+    assert!((DailyExposure::a8(1e300, 2.0).unwrap() / 0.5e300 - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn weighting_responses_are_finite_at_every_finite_frequency() {
+    // s² overflowed beyond 1e154 rad/s: (inf + ...) / (inf + ...) = NaN
+    for w in Weighting::ALL {
+        for k in -300..=300 {
+            let f = 10f64.powi(k);
+            let h = w.response(f);
+            assert!(
+                h.re.is_finite() && h.im.is_finite(),
+                "{w:?} at {f:e} Hz: {h}"
+            );
+        }
+    }
+    // Wj far above its band: Hh, Hs -> 1, Hl -> -ω2²/ω², |W| = (f2/f)²
+    let h = Weighting::Wj.response(1e155).norm();
+    assert!((h / 1e-306 - 1.0).abs() < 1e-12, "{h:e}");
+    // Wk: Ht -> ω4² / (ω3 s) too, |W| = (f2/f)² f4² / (f3 f) = 1.25e5 / f³
+    let h = Weighting::Wk.response(1e100).norm();
+    assert!((h / 1.25e-295 - 1.0).abs() < 1e-12, "{h:e}");
+    // the two forms of a factor meet at |s| = 1e50 rad/s
+    let f = 1e50 / (2.0 * PI);
+    for w in Weighting::ALL {
+        let (below, above) = (w.response(f * (1.0 - 1e-15)), w.response(f * (1.0 + 1e-15)));
+        assert!(
+            (below - above).norm() <= 1e-14 * below.norm(),
+            "{w:?}: {below} {above}"
+        );
+    }
+}
