@@ -27,12 +27,15 @@
 //!   equations (Bartels-Stewart on the real Schur form), [`lyap_factor`] and
 //!   [`dlyap_factor`] the triangular factor of a stable one with `Q = B B'`
 //!   (Hammarling's method);
+//! * [`dlqe`] and [`lqe`] give the stationary discrete and continuous Kalman
+//!   filters as a [`KalmanSolution`] (the dual Riccati equations);
 //! * [`staircase`], [`is_controllable`] and [`is_stabilizable`] decide
 //!   controllability by an orthogonal staircase reduction.
 
 mod care;
 mod controllability;
 mod integral;
+mod kalman;
 mod lqr;
 mod place;
 mod riccati;
@@ -43,6 +46,7 @@ mod stein;
 pub use care::{CareSolution, care, lqr};
 pub use controllability::{Staircase, is_controllable, is_stabilizable, staircase};
 pub use integral::{augment_integral, augment_integral_names};
+pub use kalman::{KalmanSolution, dlqe, lqe};
 pub use lqr::{Lqr, dlqr, dlqr_cross};
 pub use place::{Place, PlaceMethod, Placement, place};
 pub use riccati::{Dare, DareSolution, dare, dare_cross};
