@@ -27,8 +27,8 @@ pub use second_order::{
     SecondOrderSystem,
 };
 pub use state_space::{
-    Discretization, FeedbackSign, FrequencyResponse, StateSpace, connect, feedback, feedback_names,
-    parallel, series, series_names,
+    Discretization, FeedbackSign, FrequencyResponse, Margins, StateSpace, connect, feedback,
+    feedback_names, parallel, series, series_names,
 };
 
 /// Items used by the code that `model!` generates. Not part of the public API.

@@ -9,6 +9,7 @@ mod discretize;
 pub(crate) mod frequency_response;
 mod hinf;
 mod interconnect;
+mod margins;
 pub(crate) mod names;
 mod norms;
 mod transform;
@@ -19,6 +20,7 @@ pub use frequency_response::FrequencyResponse;
 pub use interconnect::{
     FeedbackSign, connect, feedback, feedback_names, parallel, series, series_names,
 };
+pub use margins::Margins;
 pub(crate) use names::Names;
 
 use nalgebra::{Complex, DMatrix};
