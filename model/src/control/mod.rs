@@ -29,6 +29,9 @@
 //!   (Hammarling's method);
 //! * [`dlqe`] and [`lqe`] give the stationary discrete and continuous Kalman
 //!   filters as a [`KalmanSolution`] (the dual Riccati equations);
+//! * [`Regulator`] combines a state-feedback and an estimator gain into a
+//!   named observer-based controller, with optional integral action
+//!   (MATLAB's `reg` and `lqg`);
 //! * [`staircase`], [`is_controllable`] and [`is_stabilizable`] decide
 //!   controllability by an orthogonal staircase reduction.
 
@@ -38,6 +41,7 @@ mod integral;
 mod kalman;
 mod lqr;
 mod place;
+mod regulator;
 mod riccati;
 mod sda;
 mod sign;
@@ -49,6 +53,7 @@ pub use integral::{augment_integral, augment_integral_names};
 pub use kalman::{KalmanSolution, dlqe, lqe};
 pub use lqr::{Lqr, dlqr, dlqr_cross};
 pub use place::{Place, PlaceMethod, Placement, place};
+pub use regulator::Regulator;
 pub use riccati::{Dare, DareSolution, dare, dare_cross};
 
 pub use crate::linalg::lyapunov::{dlyap, dlyap_factor, lyap, lyap_factor};
