@@ -292,3 +292,64 @@ fn multiple_input_or_output_is_an_error() {
         other => panic!("{other:?}"),
     }
 }
+
+fn tf2(num: f64, den: [f64; 3]) -> StateSpace {
+    // num / (s^2 + den[1] s + den[2]) with den[0] = 1, companion form
+    StateSpace::new(
+        DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -den[2], -den[1]]),
+        DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+        DMatrix::from_row_slice(1, 2, &[num, 0.0]),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap()
+}
+
+#[test]
+fn degenerate_loops_as_python_control() {
+    // 1 / s^2: L = -1 / w^2 real and negative everywhere; python-control
+    // reports no phase crossing, a gain crossing at 1 with PM 0 (and SM 0)
+    let m = tf2(1.0, [1.0, 0.0, 0.0]).stability_margins().unwrap();
+    assert!(m.phase_crossings().is_empty());
+    assert_eq!(m.gain_crossings().len(), 1);
+    assert!(rel(m.gain_crossover().unwrap(), 1.0) < 1e-14);
+    assert!(m.phase_margin().abs() < 1e-12);
+    assert!(m.stability_margin() < 1e-14);
+    // 1 / (s^2 + 1): an undamped pole on the axis, L real; gain crossing at
+    // sqrt 2 where L = -1
+    let m = tf2(1.0, [1.0, 0.0, 1.0]).stability_margins().unwrap();
+    assert!(m.phase_crossings().is_empty());
+    assert_eq!(m.gain_crossings().len(), 1);
+    assert!(rel(m.gain_crossover().unwrap(), 2f64.sqrt()) < 1e-14);
+    assert!(m.phase_margin().abs() < 1e-12);
+    assert!(m.stability_margin() < 1e-14);
+    // 2 / (s (s^2 + 1)): L purely imaginary, a pole on the axis at 1;
+    // python-control: no phase crossing, |L| = 1 at 1.52137971 with PM -90
+    let osc = StateSpace::new(
+        DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0]),
+        DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
+        DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
+        DMatrix::zeros(1, 1),
+    )
+    .unwrap();
+    let m = osc.stability_margins().unwrap();
+    assert!(m.phase_crossings().is_empty(), "{:?}", m.phase_crossings());
+    // w (w^2 - 1) = 2 above the pole: w = 1.5213797068045676
+    assert_eq!(m.gain_crossings().len(), 1, "{:?}", m.gain_crossings());
+    assert!(rel(m.gain_crossover().unwrap(), 1.521_379_706_804_567_6) < 1e-14);
+    assert!((m.phase_margin() + 90.0).abs() < 1e-10);
+    // the all-pass (1 - s) / (1 + s): |L| = 1 everywhere, no gain crossing;
+    // L(0) = 1, so no phase crossing at 0 either (python-control: none)
+    let allpass = StateSpace::new(
+        DMatrix::from_element(1, 1, -1.0),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::from_element(1, 1, 2.0),
+        DMatrix::from_element(1, 1, -1.0),
+    )
+    .unwrap();
+    let m = allpass.stability_margins().unwrap();
+    assert!(m.gain_crossings().is_empty(), "{:?}", m.gain_crossings());
+    assert!(m.phase_crossings().is_empty(), "{:?}", m.phase_crossings());
+    // |1 + L| = 2 / |1 + jw| falls to |1 + D| = 0 as w -> infinity
+    assert_eq!(m.stability_margin(), 0.0);
+    assert_eq!(m.stability_margin_frequency(), f64::INFINITY);
+}

@@ -25,7 +25,10 @@
 //! the phase) and of `ln |L|` between neighbouring points bracket the
 //! crossings, which Brent's method then locates to about `1e-14` relative;
 //! a bracket whose refined point is not a root (a pole on the axis, across
-//! which the phase jumps) is dropped. Each local minimum of `|1 + L|` on the
+//! which the phase jumps) is dropped, and so is one whose ends are both
+//! within rounding of zero (a loop that runs along the real axis, such as
+//! `1 / s^2`, or an all-pass `|L| = 1`: python-control's polynomials vanish
+//! identically there and it reports no crossing either). Each local minimum of `|1 + L|` on the
 //! grid is refined by Brent's minimization on its two neighbouring
 //! intervals.
 
@@ -37,6 +40,10 @@ use crate::{Error, Result};
 
 /// Grid points per decade of frequency.
 const PER_DECADE: f64 = 200.0;
+
+/// A bracket whose two ends are both within this of zero follows `L` along
+/// the real axis (or the unit circle) rather than across it.
+const FLAT: f64 = 1e-10;
 
 /// A crossing whose refined `|Im L| / |L|` or `|ln |L||` exceeds this is not one.
 const ROOT_CHECK: f64 = 1e-6;
@@ -475,7 +482,9 @@ impl Loop {
             let (Some(fa), Some(fb)) = (values[i - 1], values[i]) else {
                 continue;
             };
-            if (fa < 0.0) == (fb < 0.0) {
+            // no sign change, or only rounding about zero on both sides (L
+            // real, or |L| = 1, along a whole stretch: no transversal crossing)
+            if (fa < 0.0) == (fb < 0.0) || fa.abs().max(fb.abs()) < FLAT {
                 continue;
             }
             let (a, b) = (samples[i - 1].0, samples[i].0);
