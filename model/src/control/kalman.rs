@@ -80,6 +80,18 @@ impl KalmanSolution {
     /// `x^[k+1] = A x^ + B u + L (y - C x^ - D u)`, or of
     /// `x^' = A x^ + B u + L (y - C x^ - D u)` in continuous time: `A P C'
     /// (C P C' + Rn)^-1` (discrete), `P C' Rn^-1` (continuous).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::dlqe; use nalgebra::DMatrix;
+    /// // x[k+1] = 0.5 x + w, y = x + v: L = a p / (p + r)
+    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
+    /// let kf = dlqe(&m(0.5), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
+    /// let p = kf.covariance()[(0, 0)];
+    /// assert!((kf.gain()[(0, 0)] - 0.5 * p / (p + 1.0)).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn gain(&self) -> &DMatrix<f64> {
         &self.gain
     }
@@ -88,6 +100,18 @@ impl KalmanSolution {
     /// estimator `x^[k|k] = x^[k|k-1] + M (y[k] - C x^[k|k-1] - D u[k])`
     /// (MATLAB's `dlqe`); `L = A M`. `None` for the continuous [`lqe`], whose
     /// only gain is [`gain`](Self::gain).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::{dlqe, lqe}; use nalgebra::DMatrix;
+    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
+    /// let kf = dlqe(&m(0.5), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
+    /// let p = kf.covariance()[(0, 0)];
+    /// assert!((kf.filter_gain().unwrap()[(0, 0)] - p / (p + 1.0)).abs() < 1e-15);
+    /// assert!(lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?.filter_gain().is_none());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn filter_gain(&self) -> Option<&DMatrix<f64>> {
         self.filter_gain.as_ref()
     }
@@ -95,6 +119,17 @@ impl KalmanSolution {
     /// The error covariance `P` (symmetric positive semidefinite, `n x n`):
     /// the stabilizing solution of the dual Riccati equation (the a priori
     /// covariance in the discrete case).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::lqe; use nalgebra::DMatrix;
+    /// // x' = -x + w, y = x + v, Qn = Rn = 1: -2p - p^2 + 1 = 0, p = sqrt 2 - 1
+    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
+    /// let kf = lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
+    /// assert!((kf.covariance()[(0, 0)] - (2f64.sqrt() - 1.0)).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn covariance(&self) -> &DMatrix<f64> {
         &self.covariance
     }
@@ -102,6 +137,17 @@ impl KalmanSolution {
     /// The estimator poles, the eigenvalues of `A - L C`: inside the unit
     /// circle (discrete, by decreasing modulus) or in the open left
     /// half-plane (continuous, by ascending real part).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::lqe; use nalgebra::DMatrix;
+    /// // the pole -1 - p of x' = -x + w moves to -sqrt 2
+    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
+    /// let kf = lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
+    /// assert!((kf.poles()[0].re + 2f64.sqrt()).abs() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn poles(&self) -> &[Complex<f64>] {
         &self.poles
     }
@@ -109,6 +155,15 @@ impl KalmanSolution {
     /// Relative residual of the dual Riccati equation (see
     /// [`DareSolution::residual`](super::DareSolution::residual) and
     /// [`CareSolution::residual`](super::CareSolution::residual)).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # use lumped_model::control::dlqe; use nalgebra::DMatrix;
+    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
+    /// assert!(dlqe(&m(0.5), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?.residual() < 1e-15);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn residual(&self) -> f64 {
         self.residual
     }

@@ -102,6 +102,31 @@ impl<'a> Regulator<'a> {
     /// gain of [`dlqe`](super::dlqe) or the gain of [`lqe`](super::lqe)).
     /// By default every plant input is a control and every output is
     /// measured.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{StateSpace, control::Regulator};
+    /// use nalgebra::DMatrix;
+    ///
+    /// // x' = -x + u + w, y = [x; 2x]
+    /// let plant = StateSpace::new(
+    ///     DMatrix::from_element(1, 1, -1.0),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 1.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[1.0, 2.0]),
+    ///     DMatrix::zeros(2, 2),
+    /// )?
+    /// .with_names(["x"], ["u", "w"], ["y", "z"])?;
+    /// let (k, l) = (DMatrix::from_element(1, 1, 2.0), DMatrix::from_element(1, 1, 3.0));
+    /// // every input a control, every output measured: K is 2 x 1, L 1 x 2
+    /// let k2 = DMatrix::from_row_slice(2, 1, &[2.0, 0.0]);
+    /// let l2 = DMatrix::from_row_slice(1, 2, &[3.0, 0.0]);
+    /// let ctrl = Regulator::new(&plant, &k2, &l2).build()?;
+    /// assert_eq!(ctrl.input_names(), ["y", "z"]);
+    /// assert_eq!(ctrl.output_names(), ["u", "w"]);
+    /// # let _ = (k, l);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn new(plant: &'a StateSpace, k: &'a DMatrix<f64>, l: &'a DMatrix<f64>) -> Self {
         Self {
             plant,
@@ -116,6 +141,28 @@ impl<'a> Regulator<'a> {
     /// The plant outputs the controller reads, in the order of the columns
     /// of `L`.
     #[must_use]
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{StateSpace, control::Regulator};
+    /// use nalgebra::DMatrix;
+    ///
+    /// // x' = -x + u + w, y = [x; 2x]
+    /// let plant = StateSpace::new(
+    ///     DMatrix::from_element(1, 1, -1.0),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 1.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[1.0, 2.0]),
+    ///     DMatrix::zeros(2, 2),
+    /// )?
+    /// .with_names(["x"], ["u", "w"], ["y", "z"])?;
+    /// let (k, l) = (DMatrix::from_element(1, 1, 2.0), DMatrix::from_element(1, 1, 3.0));
+    /// let ctrl = Regulator::new(&plant, &k, &l).inputs(&["u"]).measured(&["z"]).build()?;
+    /// assert_eq!(ctrl.input_names(), ["z"]);
+    /// // xh' = -xh + u + 3 (z - 2 xh), u = -2 xh
+    /// assert_eq!(ctrl.a[(0, 0)], -1.0 - 6.0 - 2.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn measured(mut self, outputs: &[&str]) -> Self {
         self.measured = Some(outputs.iter().map(|s| (*s).to_owned()).collect());
         self
@@ -124,6 +171,27 @@ impl<'a> Regulator<'a> {
     /// The plant inputs the controller drives, in the order of the rows of
     /// `K`; the others are disturbances the estimator does not know.
     #[must_use]
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{StateSpace, control::Regulator};
+    /// use nalgebra::DMatrix;
+    ///
+    /// // x' = -x + u + w, y = [x; 2x]
+    /// let plant = StateSpace::new(
+    ///     DMatrix::from_element(1, 1, -1.0),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 1.0]),
+    ///     DMatrix::from_row_slice(2, 1, &[1.0, 2.0]),
+    ///     DMatrix::zeros(2, 2),
+    /// )?
+    /// .with_names(["x"], ["u", "w"], ["y", "z"])?;
+    /// let (k, l) = (DMatrix::from_element(1, 1, 2.0), DMatrix::from_element(1, 1, 3.0));
+    /// let ctrl = Regulator::new(&plant, &k, &l).inputs(&["u"]).measured(&["y"]).build()?;
+    /// assert_eq!(ctrl.output_names(), ["u"]);
+    /// assert_eq!(ctrl.c[(0, 0)], -2.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn inputs(mut self, controls: &[&str]) -> Self {
         self.controls = Some(controls.iter().map(|s| (*s).to_owned()).collect());
         self
@@ -140,6 +208,33 @@ impl<'a> Regulator<'a> {
     /// list; [`Error::UnknownName`] (`kind: "output"`) for a name the plant
     /// does not have; [`Error::NonFinite`] (`"Ki"`). Whether the outputs are
     /// measured and the shape of `Ki` are checked by [`build`](Self::build).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, StateSpace, control::Regulator};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let plant = StateSpace::new_discrete(
+    ///     DMatrix::from_element(1, 1, 0.9),
+    ///     DMatrix::from_element(1, 1, 1.0),
+    ///     DMatrix::from_element(1, 1, 1.0),
+    ///     DMatrix::zeros(1, 1),
+    ///     0.01,
+    /// )?
+    /// .with_names(["x"], ["u"], ["travel"])?;
+    /// let (k, l, ki) = (DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 0.4),
+    ///                   DMatrix::from_element(1, 1, -0.2));
+    /// let ctrl = Regulator::new(&plant, &k, &l).with_integral(&["travel"], &ki)?.build()?;
+    /// assert_eq!(ctrl.input_names(), ["ref(travel)", "travel"]);
+    /// // xi[k+1] = xi + ts (r - travel)
+    /// assert_eq!((ctrl.b[(1, 0)], ctrl.b[(1, 1)], ctrl.a[(1, 1)]), (0.01, -0.01, 1.0));
+    /// assert!(matches!(
+    ///     Regulator::new(&plant, &k, &l).with_integral(&["speed"], &ki),
+    ///     Err(Error::UnknownName { kind: "output", .. })
+    /// ));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn with_integral(mut self, outputs: &[&str], ki: &DMatrix<f64>) -> Result<Self> {
         if outputs.is_empty() {
             return Err(Error::InvalidArgument {
