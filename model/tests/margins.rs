@@ -38,6 +38,14 @@ fn system(case: &Value) -> StateSpace {
     }
 }
 
+/// A discrete frequency above the Nyquist frequency, as its image below it.
+fn fold(w: f64, ts: Option<f64>) -> f64 {
+    match ts {
+        Some(ts) if w > std::f64::consts::PI / ts => 2.0 * std::f64::consts::PI / ts - w,
+        _ => w,
+    }
+}
+
 /// The computed value nearest to `want`, with its index.
 fn nearest(got: &[f64], want: f64) -> (usize, f64) {
     got.iter()
@@ -54,9 +62,14 @@ fn matches_python_control() {
         let name = case["name"].as_str().unwrap();
         let sys = system(case);
         let m = sys.stability_margins().unwrap();
-        // python-control's polynomial roots (its FRD fallback for the seat)
+        // python-control's polynomial roots, or its FRD fallback (the seat:
+        // 6.6e-8; random loop 11: 5e-9 in a gain crossing, 1.7e-8 in its phase
+        // margin, where mpmath agrees with the computed values to 1e-14)
+        let frd = case["method"] == "frd";
         let pc_tol = if name.contains("crew seat") {
             1e-6
+        } else if frd {
+            1e-7
         } else {
             1e-8
         };
@@ -77,14 +90,17 @@ fn matches_python_control() {
             worst_mp = worst_mp.max(rel(w, w_mp[i])).max(rel(gm, gm_mp[i]));
             worst_pc = worst_pc.max(rel(w, w_pc[i])).max(rel(gm, gm_pc[i]));
         }
-        // any further crossing is at the Nyquist frequency, which
-        // python-control leaves out
+        // any further crossing of a discrete loop is at an end of the range:
+        // python-control leaves out z = -1, and its FRD fallback starts above
+        // w = 0 (random loop 11: L(1) = -1.447)
+        let mut extra = Vec::new();
         for (j, &w) in m.phase_crossings().iter().enumerate() {
             if !matched.contains(&j) {
                 let ts = sys
                     .ts
                     .unwrap_or_else(|| panic!("{name}: extra crossing {w}"));
-                assert_eq!(w, std::f64::consts::PI / ts, "{name}");
+                assert!(w == 0.0 || w == std::f64::consts::PI / ts, "{name}: {w}");
+                extra.push(w);
             }
         }
 
@@ -102,10 +118,23 @@ fn matches_python_control() {
                 .max((pm - pm_pc[i]).abs() / 180.0);
         }
 
-        // the summary as python-control picks it
+        // the summary as python-control picks it: the gain margin closest to
+        // one in ratio; a crossing at an end that it does not see may be closer
         let gm_min = case["gm_min"].as_f64().unwrap_or(f64::INFINITY);
         let pm_min = case["pm_min"].as_f64().unwrap_or(f64::INFINITY);
-        if gm_min.is_finite() {
+        let closest = m
+            .gain_margins()
+            .iter()
+            .copied()
+            .min_by(|a, b| a.ln().abs().total_cmp(&b.ln().abs()))
+            .unwrap_or(f64::INFINITY);
+        assert_eq!(m.gain_margin(), closest, "{name}");
+        if let Some(w) = m.phase_crossover().filter(|w| extra.contains(w)) {
+            eprintln!(
+                "{name}: gain margin {} at the end w = {w} (python-control {gm_min})",
+                m.gain_margin()
+            );
+        } else if gm_min.is_finite() {
             assert!(
                 rel(m.gain_margin(), gm_min) < pc_tol,
                 "{name}: gm {}",
@@ -126,9 +155,9 @@ fn matches_python_control() {
             assert_eq!(m.gain_crossover(), None, "{name}");
         }
 
-        // python-control's stationary minima of |1 + L| (not for the seat,
-        // where its FRD fallback reports the ripple of an interpolation)
-        if !name.contains("crew seat") {
+        // python-control's stationary minima of |1 + L| (not from its FRD
+        // fallback, which reports the ripple of an interpolation)
+        if !frd {
             let (w_pc, sm_pc) = (floats(&case["wstab"]), floats(&case["sm"]));
             let minima: Vec<f64> = m.stability_margin_minima().iter().map(|x| x.0).collect();
             // its discrete minima come from scipy's `minimize` (value to about
@@ -139,6 +168,21 @@ fn matches_python_control() {
                 (1e-6, 1e-10)
             };
             for (w, sm) in w_pc.iter().zip(&sm_pc) {
+                // its discrete search runs over 0 <= w ts <= 2 pi: fold the
+                // image above the Nyquist frequency back
+                let w = &fold(*w, sys.ts);
+                if let Some(ts) = sys.ts {
+                    // a minimum at an end of the range (z = 1 or -1), which
+                    // its `minimize` approaches to about 1e-3, is not an
+                    // interior one; it bounds the margin, found at that end
+                    let nyquist = std::f64::consts::PI / ts;
+                    if *w < 1e-2 * nyquist || *w > (1.0 - 1e-2) * nyquist {
+                        assert!(m.stability_margin() <= sm + 1e-8, "{name}");
+                        let at = m.stability_margin_frequency();
+                        assert!(at == 0.0 || at == nyquist, "{name}: {at}");
+                        continue;
+                    }
+                }
                 let (j, got) = nearest(&minima, *w);
                 assert!(
                     rel(got, *w) < w_tol,
@@ -154,9 +198,23 @@ fn matches_python_control() {
 
         // the stability margin, where python-control finds an interior minimum
         if let Some(sm_mp) = case["sm_mp"].as_f64() {
-            let wms_mp = case["wms_mp"].as_f64().unwrap();
-            let sm_err = (m.stability_margin() - sm_mp).abs() / sm_mp.max(1e-3);
-            let wms_err = rel(m.stability_margin_frequency(), wms_mp);
+            let wms_mp = fold(case["wms_mp"].as_f64().unwrap(), sys.ts);
+            let (mut sm, mut wms) = (m.stability_margin(), m.stability_margin_frequency());
+            if sm < sm_mp * (1.0 - 1e-12) - 1e-14 {
+                // smaller at an end of the range, which python-control does
+                // not search (random loop 11: |1 + L(1)| = 0.447 below its
+                // interior 0.920); its minimum is then an interior one here
+                let nyquist = sys.ts.map_or(f64::INFINITY, |ts| std::f64::consts::PI / ts);
+                assert!(wms == 0.0 || wms == nyquist, "{name}: {sm} at {wms}");
+                eprintln!(
+                    "{name}: stability margin {sm} at the end w = {wms} (python-control {sm_mp})"
+                );
+                let minima: Vec<f64> = m.stability_margin_minima().iter().map(|x| x.0).collect();
+                let (j, w) = nearest(&minima, wms_mp);
+                (sm, wms) = (m.stability_margin_minima()[j].1, w);
+            }
+            let sm_err = (sm - sm_mp).abs() / sm_mp.max(1e-3);
+            let wms_err = (wms - wms_mp).abs() / wms_mp.abs().max(1.0);
             eprintln!(
                 "{name}: crossings vs mpmath {worst_mp:.1e}, vs python-control {worst_pc:.1e}; \
                  stability margin {sm_err:.1e} at {wms_err:.1e}"

@@ -357,7 +357,11 @@ impl StateSpace {
     /// * the stability margin is the minimum over the whole range including
     ///   its ends (`ω = 0`, `π / ts`, or the limit `|1 + D|` at `ω -> ∞`);
     ///   python-control's continuous `stability_margins` reports only
-    ///   interior stationary minima (infinity when `|1 + L|` is monotone).
+    ///   interior stationary minima (infinity when `|1 + L|` is monotone);
+    /// * for a discrete loop it judges ill-conditioned python-control falls
+    ///   back to an interpolated frequency response, which starts above
+    ///   `ω = 0` (a crossing there is missed) and is accurate to about
+    ///   `1e-8`; the values here do not depend on such a switch.
     ///
     /// # Errors
     ///
