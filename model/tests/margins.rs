@@ -411,3 +411,26 @@ fn degenerate_loops_as_python_control() {
     assert_eq!(m.stability_margin(), 0.0);
     assert_eq!(m.stability_margin_frequency(), f64::INFINITY);
 }
+
+#[test]
+fn extreme_scales_do_not_fail() {
+    // k / (s + 1)^3 with time scaled by 1e150 and 1e-150 (where the
+    // frequency response of the unscaled system is refused as singular):
+    // the crossings scale with it
+    for scale in [1e150, 1e-150, 1e-300] {
+        let base = lag3(2.0);
+        let sys = StateSpace::new(
+            &base.a * scale,
+            &base.b * scale,
+            base.c.clone(),
+            base.d.clone(),
+        )
+        .unwrap();
+        let m = sys.stability_margins().unwrap();
+        assert!(
+            rel(m.phase_crossover().unwrap(), 3f64.sqrt() * scale) < 1e-12,
+            "{scale:e}"
+        );
+        assert!(rel(m.gain_margin(), 4.0) < 1e-12, "{scale:e}");
+    }
+}

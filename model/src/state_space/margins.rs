@@ -36,10 +36,14 @@ use nalgebra::Complex;
 
 use super::StateSpace;
 use super::frequency_response::{HessenbergForm, Workspace};
+use crate::linalg::power_of_two_near;
 use crate::{Error, Result};
 
 /// Grid points per decade of frequency.
 const PER_DECADE: f64 = 200.0;
+
+/// Most points of the logarithmic grid (a range of 500 decades).
+const MAX_POINTS: f64 = 100_000.0;
 
 /// A bracket whose two ends are both within this of zero follows `L` along
 /// the real axis (or the unit circle) rather than across it.
@@ -525,16 +529,30 @@ struct Loop {
     form: HessenbergForm,
     work: Workspace,
     ts: Option<f64>,
+    /// The time scale `α` of a continuous loop (1 for a discrete one).
+    scale: f64,
 }
 
 impl Loop {
+    /// A continuous loop is evaluated in the time scale `α` (a power of two
+    /// near `max |A_ij|`, exact): `L(s) = L_α(s / α)` with
+    /// `L_α = (A/α, B/α, C, D)`, so that its numbers stay near one whatever
+    /// the units.
     fn new(sys: &StateSpace) -> Self {
-        let form = HessenbergForm::new(sys);
+        let scale = match sys.ts {
+            None => power_of_two_near(sys.a.amax()),
+            Some(_) => 1.0,
+        };
+        // dividing by a power of two is exact (by 1 for a discrete loop)
+        let scaled =
+            StateSpace::unchecked(&sys.a / scale, &sys.b / scale, sys.c.clone(), sys.d.clone());
+        let form = HessenbergForm::new(&scaled);
         let work = form.workspace();
         Self {
             form,
             work,
             ts: sys.ts,
+            scale,
         }
     }
 
@@ -542,7 +560,7 @@ impl Loop {
     fn at(&mut self, w: f64) -> Option<Complex<f64>> {
         let s = match self.ts {
             Some(ts) => Complex::from_polar(1.0, w * ts),
-            None => Complex::new(0.0, w),
+            None => Complex::new(0.0, w / self.scale),
         };
         self.eval(s)
     }
@@ -602,9 +620,12 @@ impl Loop {
         if nyquist.is_none() {
             hi = self.widen(hi, 10.0);
         }
-        let top = nyquist.map_or(hi, |t| t * (1.0 - 1e-9));
+        // the range stays within the normal floating-point numbers, and the
+        // grid within MAX_POINTS, whatever the scaling of the system
+        let lo = lo.clamp(1e-306, 1e306);
+        let top = nyquist.map_or(hi, |t| t * (1.0 - 1e-9)).clamp(lo, 1e306);
         let decades = (top / lo).log10();
-        let count = (decades * PER_DECADE).ceil().max(2.0) as usize;
+        let count = (decades * PER_DECADE).ceil().clamp(2.0, MAX_POINTS) as usize;
         let mut grid: Vec<f64> = (0..=count)
             .map(|i| lo * 10f64.powf(decades * i as f64 / count as f64))
             .collect();
