@@ -176,3 +176,24 @@ fn undetectable_mode_is_named() {
     let kf = dlqe(&a, &g, &c, &qn, &rn).unwrap();
     assert!(kf.poles().iter().any(|z| (z.re - 0.3).abs() < 1e-12));
 }
+
+#[test]
+fn unexcited_mode_on_the_boundary_is_explained() {
+    // x[k+1] = x[k] (a mode on the unit circle) with no process noise: the
+    // filter would converge to P = 0 and never correct, L C = 0
+    let one = DMatrix::from_element(1, 1, 1.0);
+    let zero = DMatrix::zeros(1, 1);
+    match dlqe(&one, &zero, &one, &one, &one).unwrap_err() {
+        Error::NoStabilizingSolution { reason } => {
+            assert!(reason.contains("G w does not excite"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // x' = 0 x likewise in continuous time
+    match lqe(&zero, &zero, &one, &one, &one).unwrap_err() {
+        Error::NoStabilizingSolution { reason } => {
+            assert!(reason.contains("G w does not excite"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -29,7 +29,10 @@
 //! (continuous: `0` for `I` in `Ac`, `I` and `-S` for `ts I` and `-ts S`),
 //! `S` selecting the integrated outputs from the measured ones. The
 //! controller has no feedthrough, so closing the loop never forms an
-//! algebraic loop. By the separation principle the closed loop has the
+//! algebraic loop. Its output is the control `u` itself, the minus sign
+//! included: MATLAB connects `reg`'s controller with positive feedback
+//! (`feedback(sys, rsys, +1)`); [`connect`](crate::connect) by names adds
+//! no sign. By the separation principle the closed loop has the
 //! poles `eig(A - Bu K) ∪ eig(A - L Cy)` (with integral action the first set
 //! is `eig(Aa - Ba [K Ki])` of the augmented plant
 //! `Aa = [A 0; -ts C_i I]`, `Ba = [Bu; -ts D_i]`).
