@@ -434,3 +434,78 @@ fn extreme_scales_do_not_fail() {
         assert!(rel(m.gain_margin(), 4.0) < 1e-12, "{scale:e}");
     }
 }
+
+#[test]
+fn seat_lqg_loop_built_here_matches_the_fixture() {
+    // the seat LQG loop of the fixture, built from lumped's own seat model
+    // (proper realization, ZOH at 0.5 ms), dlqr, dlqe and Regulator; the loop
+    // broken at the travel measurement is L = -K_reg(z) P(z)
+    use lumped_model::control::{Regulator, dlqe, dlqr};
+    use lumped_model::{Discretization, SecondOrderModel, series};
+    let ts = 0.0005;
+    let plant = common::crew_seat_model()
+        .proper()
+        .and_then(|p| p.discretize(ts, Discretization::Zoh))
+        .unwrap();
+    let iu = plant.input_index("u").unwrap();
+    let bu = plant.b.columns(iu, 1).into_owned();
+    let states = plant.state_names().to_vec();
+    let force_only = StateSpace::new_discrete(
+        plant.a.clone(),
+        bu.clone(),
+        plant.c.clone(),
+        plant.d.columns(iu, 1).into_owned(),
+        ts,
+    )
+    .and_then(|p| p.with_names(&states, ["u"], ["travel"]))
+    .unwrap();
+    let travel = &plant.c;
+    let q = travel.transpose() * travel / 0.002_f64.powi(2) + DMatrix::identity(4, 4) * 1e-6;
+    let lqr = dlqr(
+        &plant.a,
+        &bu,
+        &q,
+        &DMatrix::from_element(1, 1, 1.0 / 5000.0_f64.powi(2)),
+    )
+    .unwrap();
+    let kf = dlqe(
+        &plant.a,
+        &bu,
+        &plant.c,
+        &DMatrix::from_element(1, 1, 100.0),
+        &DMatrix::from_element(1, 1, 1e-10),
+    )
+    .unwrap();
+    let reg = Regulator::new(&force_only, lqr.gain(), kf.gain())
+        .build()
+        .unwrap();
+    let open = series(&force_only, &reg).unwrap();
+    let lp =
+        StateSpace::new_discrete(open.a.clone(), open.b.clone(), -&open.c, -&open.d, ts).unwrap();
+    let m = lp.stability_margins().unwrap();
+    let fx = fixture("margins.json");
+    let case = fx["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"].as_str().unwrap().starts_with("crew seat"))
+        .unwrap();
+    let want = |k: &str| floats(&case[k])[0];
+    let errs = [
+        rel(m.phase_crossover().unwrap(), want("w_180_mp")),
+        rel(m.gain_margin(), want("gm_mp")),
+        rel(m.gain_crossover().unwrap(), want("wc_mp")),
+        (m.phase_margin() - want("pm_mp")).abs() / 180.0,
+    ];
+    eprintln!(
+        "seat LQG loop built here: gain margin {} at {} rad/s, phase margin {} deg at {} rad/s, \
+         relative differences from the fixture {errs:?}",
+        m.gain_margin(),
+        m.phase_crossover().unwrap(),
+        m.phase_margin(),
+        m.gain_crossover().unwrap()
+    );
+    // two sampling codes and two Riccati solvers, under cheap control
+    // (R = 4e-8), move the margins by about 1e-9 (measured: 3.5e-11 to 1.2e-9)
+    assert!(errs.iter().all(|e| *e < 1e-8), "{errs:?}");
+}
