@@ -27,11 +27,6 @@
 //!   equations (Bartels-Stewart on the real Schur form), [`lyap_factor`] and
 //!   [`dlyap_factor`] the triangular factor of a stable one with `Q = B B'`
 //!   (Hammarling's method);
-//! * [`dlqe`] and [`lqe`] give the stationary discrete and continuous Kalman
-//!   filters as a [`KalmanSolution`] (the dual Riccati equations);
-//! * [`Regulator`] combines a state-feedback and an estimator gain into a
-//!   named observer-based controller, with optional integral action
-//!   (MATLAB's `reg` and `lqg`);
 //! * [`staircase`], [`is_controllable`] and [`is_stabilizable`] decide
 //!   controllability by an orthogonal staircase reduction.
 
