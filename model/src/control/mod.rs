@@ -33,8 +33,10 @@
 mod care;
 mod controllability;
 mod integral;
+mod kalman;
 mod lqr;
 mod place;
+mod regulator;
 mod riccati;
 mod sda;
 mod sign;
@@ -43,8 +45,10 @@ mod stein;
 pub use care::{CareSolution, care, lqr};
 pub use controllability::{Staircase, is_controllable, is_stabilizable, staircase};
 pub use integral::{augment_integral, augment_integral_names};
+pub use kalman::{KalmanSolution, dlqe, lqe};
 pub use lqr::{Lqr, dlqr, dlqr_cross};
 pub use place::{Place, PlaceMethod, Placement, place};
+pub use regulator::Regulator;
 pub use riccati::{Dare, DareSolution, dare, dare_cross};
 
 pub use crate::linalg::lyapunov::{dlyap, dlyap_factor, lyap, lyap_factor};
