@@ -340,3 +340,35 @@ mod ride_psd_extremes {
         );
     }
 }
+
+/// The phase `2π n x` of a profile's sinusoid is reduced to whole turns
+/// exactly: a far distance or a frequency near `f64::MAX` gives the height
+/// the sinusoid has there, never NaN (`2π n x` itself overflows).
+#[test]
+fn profile_heights_are_exact_at_far_distances_and_high_frequencies() {
+    // one sinusoid at n = f64::MAX (the band [1, MAX] on a grid of MAX)
+    let p = Profile::sinusoids(Iso8608::A, 1.0, f64::MAX, f64::MAX, 3).expect("one sinusoid");
+    assert_eq!(p.frequencies(), [f64::MAX]);
+    let (a, phase0) = (p.amplitudes()[0], p.height(0.0));
+    // n x is a whole number of turns for every x >= 1 (n carries no fraction)
+    for x in [1.0, 2.5, 1e10, 1e300] {
+        assert_eq!(p.height(x).to_bits(), phase0.to_bits(), "x = {x}");
+    }
+    assert!(phase0.abs() <= a && phase0.is_finite());
+    // n = 0.75 cycle/m at x = 2^60 + 2/3... : 0.75 * 2^60 is whole; at
+    // x = 2^52 + 0.5, n x = 0.75 2^52 + 0.375 keeps its fraction 0.375,
+    // which the rounded product (0.75 2^52 + 0.375 is exact here) and
+    // cos(2π n x) in f64 (phase ~ 2e16 rad) would lose entirely
+    let q = Profile::sinusoids(Iso8608::C, 0.7, 0.8, 0.75, 5).expect("one sinusoid");
+    assert_eq!(q.frequencies(), [0.75]);
+    let a = q.amplitudes()[0];
+    let phi = (q.height(0.0) / a).acos(); // the drawn phase, up to its sign
+    let x = 2f64.powi(52) + 0.5;
+    let want = [a * (2.0 * PI * 0.375 + phi).cos(), a * (2.0 * PI * 0.375 - phi).cos()];
+    let got = q.height(x);
+    assert!(
+        want.iter().any(|w| (got - w).abs() <= 1e-12 * a),
+        "height {got:e}, want one of {want:?}"
+    );
+    assert!(q.height(f64::INFINITY).is_nan() && q.height(f64::NAN).is_nan());
+}

@@ -37,6 +37,24 @@ pub struct Profile {
     phases: Vec<f64>,
 }
 
+/// The fractional part of the exact product `n x`, in `[0, 1)`: the
+/// phase of `cos(2π n x)` in turns. The rounding error of `n x` is
+/// recovered exactly by a fused multiply-add; a product of magnitude
+/// `2^105` or more (or beyond `f64`) is a whole number, since `n` and `x`
+/// carry 53 bits each, so its fraction is 0.
+fn turns(n: f64, x: f64) -> f64 {
+    let t = n * x;
+    if !x.is_finite() {
+        return f64::NAN;
+    }
+    if !t.is_finite() || t.abs() >= 2f64.powi(105) {
+        return 0.0;
+    }
+    let error = n.mul_add(x, -t);
+    let f = (t - t.floor()) + error;
+    f - f.floor()
+}
+
 /// SplitMix64 (Steele, Lea and Flood, "Fast splittable pseudorandom number
 /// generators", OOPSLA 2014): a small seeded generator for reproducible phases.
 pub(crate) struct SplitMix64(u64);
@@ -163,13 +181,29 @@ impl Profile {
         (sum, 2 * e)
     }
 
-    /// The height `z(x)` (m) at the distance `x` (m).
+    /// The height `z(x)` (m) at the distance `x` (m): finite for every
+    /// finite `x` (the phase of each sinusoid is reduced to whole turns
+    /// exactly, so a far distance or a high spatial frequency keeps its
+    /// phase instead of overflowing), NaN for a NaN or infinite `x`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, Profile};
+    ///
+    /// let p = Profile::sinusoids(Iso8608::C, 0.01, 10.0, 0.01, 7)?;
+    /// let bound: f64 = p.amplitudes().iter().sum();
+    /// for x in [0.0, 12.5, 1e6, 1e300, -f64::MAX] {
+    ///     assert!(p.height(x).abs() <= bound);
+    /// }
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn height(&self, x: f64) -> f64 {
         self.frequencies
             .iter()
             .zip(&self.amplitudes)
             .zip(&self.phases)
-            .map(|((n, a), p)| a * (2.0 * PI * n * x + p).cos())
+            .map(|((n, a), p)| a * (2.0 * PI * turns(*n, x) + p).cos())
             .sum()
     }
 
