@@ -95,6 +95,32 @@ fn scipy_error_cases_are_refused() {
 }
 
 #[test]
+fn a_pole_repeated_beyond_rank_b_is_named_as_requested() {
+    // Four states, two inputs, -1 asked three times. The placement works on
+    // A - sigma I (sigma = -1.25, the mean of the poles), where -1 becomes
+    // 0.25: the error names -1, the pole the caller gave.
+    let a = DMatrix::from_fn(4, 4, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
+    let b = DMatrix::from_row_slice(4, 2, &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    let poles = [-1.0, -1.0, -1.0, -2.0].map(|re| Complex::new(re, 0.0));
+    match Place::default().solve(&a, &b, &poles) {
+        Err(Error::InvalidArgument {
+            name: "poles",
+            reason,
+        }) => {
+            assert!(
+                reason.contains("pole -1.0000000000 is requested 3 times, more than rank B = 2"),
+                "{reason}"
+            );
+            assert!(
+                !reason.contains("0.25") && !reason.contains("shifted"),
+                "{reason}"
+            );
+        }
+        other => panic!("expected the repeated pole refused, got {other:?}"),
+    }
+}
+
+#[test]
 fn knv0_refuses_complex_poles_and_yt_places_them() {
     // the linearized car of SciPy's test_complex
     #[rustfmt::skip]

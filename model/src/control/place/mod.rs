@@ -237,8 +237,8 @@ impl Place {
     ///   `"forward_tolerance"`, `"max_iterations"`, `"convergence_tolerance"`)
     ///   that is out of range, and when the number of poles is not `n`, a pole
     ///   is not finite, a complex pole comes without its conjugate, a pole is
-    ///   repeated more than `rank B` times, or [`PlaceMethod::Knv0`] gets
-    ///   complex poles;
+    ///   repeated more than `rank B` times (naming it as given), or
+    ///   [`PlaceMethod::Knv0`] gets complex poles;
     /// * [`Error::Shape`] when `A` is not square or `B` has a wrong number of rows;
     /// * [`Error::NonFinite`] on NaN or infinity in `A` or `B`;
     /// * [`Error::Uncontrollable`] when a mode cannot be moved (naming it), or
@@ -328,13 +328,13 @@ impl Place {
             let k_st = deflation::deflate(st.a(), st.b()[(0, 0)], &shifted)?;
             (k_st * st.transformation().transpose(), None, 0)
         } else {
-            self.robust(&a_shift, &b_eff, &shifted)?
+            self.robust(&a_shift, &b_eff, &shifted, &poles)?
         };
         let gain = match combinations {
             Some(v) => v * gain,
             None => gain,
         };
-        let mut placed = self.verify(&a_shift, b, gain, &shifted)?;
+        let mut placed = self.verify(&a_shift, b, gain, &shifted, &poles)?;
         placed.condition = condition;
         placed.iterations = iterations;
         for p in &mut placed.poles {
@@ -344,23 +344,25 @@ impl Place {
     }
 
     /// The multi-input assignment of the shifted pair; returns the gain and
-    /// the condition number of the eigenvector matrix.
+    /// the condition number of the eigenvector matrix. `requested[j]` is the
+    /// pole the caller asked for in place of `poles[j]`, named in errors.
     fn robust(
         &self,
         a: &DMatrix<f64>,
         b: &DMatrix<f64>,
         poles: &[C64],
+        requested: &[C64],
     ) -> Result<(DMatrix<f64>, Option<f64>, usize)> {
         let rank = b.ncols(); // full column rank here
-        if let Some(p) = poles
-            .iter()
-            .find(|p| poles.iter().filter(|q| q == p).count() > rank)
+        if let Some(j) =
+            (0..poles.len()).find(|&j| poles.iter().filter(|q| **q == poles[j]).count() > rank)
         {
+            let times = poles.iter().filter(|q| **q == poles[j]).count();
             return Err(Error::InvalidArgument {
                 name: "poles",
                 reason: format!(
-                    "pole {} (shifted) is repeated more than rank B = {rank} times",
-                    fmt_complex(*p)
+                    "pole {} is requested {times} times, more than rank B = {rank}",
+                    fmt_complex(requested[j])
                 ),
             });
         }
@@ -402,13 +404,15 @@ impl Place {
     }
 
     /// Checks the closed loop of the shifted pair, returning the placement (with
-    /// shifted poles) or a clear error.
+    /// shifted poles) or a clear error naming the pole as requested
+    /// (`requested[j]` for `poles[j]`).
     fn verify(
         &self,
         a: &DMatrix<f64>,
         b: &DMatrix<f64>,
         gain: DMatrix<f64>,
         poles: &[C64],
+        requested: &[C64],
     ) -> Result<Placement> {
         let closed = a - b * &gain;
         if !closed.iter().all(|v| v.is_finite()) {
@@ -416,7 +420,7 @@ impl Place {
         }
         let scale = a.norm() + b.norm() * gain.norm();
         let cl = closed.map(|v| C64::new(v, 0.0));
-        for p in poles {
+        for (p, asked) in poles.iter().zip(requested) {
             let shifted = &cl - DMatrix::<C64>::identity(cl.nrows(), cl.nrows()) * *p;
             let max_iterations = 100 * cl.nrows() + 1000;
             // Unordered: only the smallest value is needed, and nalgebra's
@@ -429,7 +433,7 @@ impl Place {
             if backward.is_nan() || backward > self.backward_tolerance {
                 return Err(inaccurate(format!(
                     "requested pole {} is not an eigenvalue of A - BK (relative backward error {backward:e})",
-                    fmt_complex(*p)
+                    fmt_complex(*asked)
                 )));
             }
         }
