@@ -477,3 +477,31 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn state_renaming_never_clashes_with_a_given_name() {
+    // states `x`, `x` and `0.x`: prefixing the first two by position gives
+    // `0.x`, which the third system already uses; the first system's prefix
+    // is repeated instead of the connection failing on a name never given
+    let one = |state: &str, k: usize| {
+        system(1, 1, 1, 0.3 + k as f64)
+            .with_names([state], [format!("u{k}")], [format!("y{k}")])
+            .expect("one of each")
+    };
+    let (a, b, c) = (one("x", 0), one("x", 1), one("0.x", 2));
+    let joined = connect(&[&a, &b, &c], &["u0", "u1", "u2"], &["y0", "y1", "y2"])
+        .expect("the renaming is the connection's own business");
+    assert_eq!(joined.state_names(), ["0.0.x", "1.x", "0.x"]);
+    // the prefix is repeated as often as needed
+    let d = one("0.0.x", 3);
+    let joined = connect(
+        &[&a, &b, &c, &d],
+        &["u0", "u1", "u2", "u3"],
+        &["y0", "y1", "y2", "y3"],
+    )
+    .expect("still distinct");
+    assert_eq!(joined.state_names(), ["0.0.0.x", "1.x", "0.x", "0.0.x"]);
+    // series and parallel go through the same renaming
+    let both = parallel(&a, &a.clone().with_state_names(["x"]).expect("one")).expect("parallel");
+    assert_eq!(both.state_names(), ["0.x", "1.x"]);
+}

@@ -28,7 +28,9 @@
 //! Names: the result's states are the states of the systems in order; the
 //! state names of a system that shares one with another system are all
 //! prefixed with the position of the system (`0.x0`, `1.x0`), those of the
-//! other systems are kept.
+//! other systems are kept. Should a prefixed name equal a kept one (states
+//! `x`, `x` and `0.x`), the prefix is repeated until it does not (`0.0.x`,
+//! `1.x`, `0.x`): the renaming never produces a duplicate.
 
 use nalgebra::DMatrix;
 
@@ -613,7 +615,14 @@ impl Stack {
 }
 
 /// The state names of the stacked systems; those of a system that shares a
-/// state name with another are all prefixed with its position (`1.x0`).
+/// state name with another are all prefixed with its position (`1.x0`), the
+/// prefix repeated (`1.1.x0`) until none of them equals a name kept as given.
+///
+/// Collision free: names of one system are distinct and one prefix is
+/// applied to all of them; prefixed names of different systems differ before
+/// their first `.` (the position); kept names are shared with no other
+/// system, and the repetition keeps prefixed names off them (it ends, as the
+/// prefixed names grow longer than every kept name).
 fn stacked_state_names(systems: &[&StateSpace]) -> Vec<String> {
     let clashes = |k: usize| {
         systems.iter().enumerate().any(|(j, other)| {
@@ -624,15 +633,33 @@ fn stacked_state_names(systems: &[&StateSpace]) -> Vec<String> {
                     .any(|name| other.state_names().contains(name))
         })
     };
+    let clashing: Vec<bool> = (0..systems.len()).map(clashes).collect();
+    let kept: Vec<&String> = systems
+        .iter()
+        .zip(&clashing)
+        .filter(|(_, clash)| !**clash)
+        .flat_map(|(sys, _)| sys.state_names())
+        .collect();
     systems
         .iter()
+        .zip(&clashing)
         .enumerate()
-        .flat_map(|(k, sys)| {
-            let prefix = clashes(k).then(|| format!("{k}."));
-            sys.state_names().iter().map(move |name| match &prefix {
-                Some(prefix) => format!("{prefix}{name}"),
-                None => name.clone(),
-            })
+        .flat_map(|(k, (sys, &clash))| {
+            let mut prefix = String::new();
+            if clash {
+                let step = format!("{k}.");
+                prefix.push_str(&step);
+                while sys
+                    .state_names()
+                    .iter()
+                    .any(|name| kept.iter().any(|kept| **kept == format!("{prefix}{name}")))
+                {
+                    prefix.push_str(&step);
+                }
+            }
+            sys.state_names()
+                .iter()
+                .map(move |name| format!("{prefix}{name}"))
         })
         .collect()
 }
