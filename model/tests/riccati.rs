@@ -438,6 +438,34 @@ fn indefinite_weights_without_a_solution_say_so() {
 }
 
 #[test]
+fn cross_term_and_its_indefinite_form_fail_alike() {
+    // J = sum x'Qx + 2x'Su + u'Ru with q = r = 1 and s^2 > q r: the joint
+    // weight [q s; s r] is indefinite. The same problem without cross term
+    // has q - s^2 / r < 0 and a - b s / r; either way x^2 + c x + d = 0 has
+    // no real root (c = 2 - a'^2, d = -q'), and both must say the same
+    use lumped_model::control::{dlqr, dlqr_cross};
+    for (a, s) in [(1.0, 2f64.sqrt()), (0.5, 3.0)] {
+        let (b, q, r) = (1.0, 1.0, 1.0);
+        let cross = dlqr_cross(&scalar(a), &scalar(b), &scalar(q), &scalar(r), &scalar(s));
+        let (a_i, q_i) = (a - b * s / r, q - s * s / r);
+        let plain = dlqr(&scalar(a_i), &scalar(b), &scalar(q_i), &scalar(r));
+        match (cross, plain) {
+            (
+                Err(Error::NoStabilizingSolution { reason: cross }),
+                Err(Error::NoStabilizingSolution { reason: plain }),
+            ) => {
+                assert!(
+                    cross.contains("the cost weight [Q S; S' R] is indefinite"),
+                    "{cross}"
+                );
+                assert!(plain.contains("Q is indefinite"), "{plain}");
+            }
+            other => panic!("a = {a}, s = {s}: expected both refused alike, got {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn tolerances_that_are_not_positive_and_finite_are_refused() {
     let one = scalar(1.0);
     for tol in [f64::NAN, -1e-12, 0.0, f64::INFINITY, 1.0] {

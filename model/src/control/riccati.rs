@@ -245,9 +245,14 @@ impl Dare {
     /// * [`Error::NonFinite`] on NaN or infinity;
     /// * [`Error::NotSymmetric`] when `Q` or `R` is not symmetric;
     /// * [`Error::Singular`] (`"R + B'XB"`) when `R + B'XB` is singular;
-    /// * [`Error::NoStabilizingSolution`] when `(A, B)` is not stabilizable or
-    ///   the symplectic pencil has eigenvalues on the unit circle;
-    /// * [`Error::NoConvergence`] when the doubling does not converge;
+    /// * [`Error::NoStabilizingSolution`] when `(A, B)` is not stabilizable,
+    ///   the symplectic pencil has eigenvalues on the unit circle, or a weight
+    ///   (`Q`, `R`, or the joint `[Q S; S' R]`) is indefinite and no
+    ///   stabilizing solution is found; the last makes a cross-term problem
+    ///   and its form without cross term (`Q - S R^-1 S'`, `A - B R^-1 S'`)
+    ///   fail alike;
+    /// * [`Error::NoConvergence`] when the doubling does not converge (with
+    ///   weights that are not indefinite);
     /// * [`Error::InvalidArgument`] (`"tolerance"`) for a tolerance that is
     ///   not positive, finite and below one.
     ///
@@ -626,15 +631,36 @@ impl<'a> Data<'a> {
         Ok(vec![alpha, 10.0 * alpha, 100.0 * alpha])
     }
 
-    /// `"Q"` or `"R"` when that weight has a negative eigenvalue (beyond rounding).
+    /// The weight with a negative eigenvalue (beyond rounding): `"Q"` or
+    /// `"R"`, else the joint weight `[Q S; S' R]` of the cost. The joint
+    /// weight is congruent to `diag(Q - S R^-1 S', R)` when `R` is invertible,
+    /// so the cross-term problem and its equivalent without cross term
+    /// (`Q - S R^-1 S'`, `A - B R^-1 S'`) are recognized alike.
     fn indefinite_weight(&self) -> Option<&'static str> {
-        [("Q", self.q), ("R", self.r)]
-            .into_iter()
-            .find_map(|(what, m)| {
-                let eig = SymmetricEigen::try_new(sym(m), f64::EPSILON, 1000)?.eigenvalues;
-                let floor = 1e3 * f64::EPSILON * eig.amax();
-                (eig.min() < -floor).then_some(what)
+        let indefinite = |m: &DMatrix<f64>| {
+            SymmetricEigen::try_new(sym(m), f64::EPSILON, 1000).is_some_and(|e| {
+                let floor = 1e3 * f64::EPSILON * e.eigenvalues.amax();
+                e.eigenvalues.min() < -floor
             })
+        };
+        if let Some(what) = [("Q", self.q), ("R", self.r)]
+            .into_iter()
+            .find_map(|(what, m)| indefinite(m).then_some(what))
+        {
+            return Some(what);
+        }
+        let (n, m) = (self.q.nrows(), self.r.nrows());
+        if self.s.iter().all(|v| *v == 0.0) {
+            return None;
+        }
+        let mut joint = DMatrix::zeros(n + m, n + m);
+        joint.view_mut((0, 0), (n, n)).copy_from(self.q);
+        joint.view_mut((0, n), (n, m)).copy_from(self.s);
+        joint
+            .view_mut((n, 0), (m, n))
+            .copy_from(&self.s.transpose());
+        joint.view_mut((n, n), (m, m)).copy_from(self.r);
+        indefinite(&joint).then_some("the cost weight [Q S; S' R]")
     }
 
     /// A scale of `X`: `|Q| + |R| / |B|^2` (Frobenius norms), 1 when both vanish.
