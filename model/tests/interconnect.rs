@@ -505,3 +505,53 @@ fn state_renaming_never_clashes_with_a_given_name() {
     let both = parallel(&a, &a.clone().with_state_names(["x"]).expect("one")).expect("parallel");
     assert_eq!(both.state_names(), ["0.x", "1.x"]);
 }
+
+#[test]
+fn sampling_times_that_differ_by_rounding_are_one() {
+    let sampled = |ts: f64, k: usize| {
+        let g = system(1, 1, 1, 0.5 + k as f64);
+        StateSpace::new_discrete(g.a, g.b, g.c, g.d, ts)
+            .and_then(|g| g.with_names([format!("x{k}")], [format!("u{k}")], [format!("y{k}")]))
+            .expect("discrete")
+    };
+    let summed = 0.1 + 0.2; // 0.30000000000000004
+    assert_ne!(summed, 0.3);
+    let (g, h) = (sampled(summed, 0), sampled(0.3, 1));
+    let h_named = h.clone().with_input_names(["y0"]).expect("one input");
+    let fed_back = h
+        .clone()
+        .with_names(["x1"], ["y0"], ["u0"])
+        .expect("one of each");
+    let results = [
+        series(&g, &h).expect("series"),
+        parallel(&g, &h).expect("parallel"),
+        feedback(&g, &h, FeedbackSign::Negative).expect("feedback"),
+        series_names(&g, &h_named).expect("series by names"),
+        feedback_names(&g, &fed_back, FeedbackSign::Negative).expect("feedback by names"),
+        connect(&[&g, &h], &["u0", "u1"], &["y0", "y1"]).expect("connect"),
+    ];
+    // the result carries the sampling time of the first system
+    for r in &results {
+        assert_eq!(r.ts, Some(summed));
+    }
+    assert_eq!(series(&h, &g).expect("series").ts, Some(0.3));
+    // really different sampling times are still refused, as is continuous
+    // against discrete
+    let far = sampled(0.3 * (1.0 + 1e-7), 1);
+    let continuous = system(1, 1, 1, 1.5);
+    for (other, shown) in [(&far, "Some(0.30000003"), (&continuous, "None")] {
+        match series(&g, other) {
+            Err(Error::InvalidArgument {
+                name: "systems",
+                reason,
+            }) => {
+                assert!(
+                    reason.contains(&format!("system 1 has sampling time {shown}")),
+                    "{reason}"
+                );
+                assert!(reason.contains("(to 1e-9 relative)"), "{reason}");
+            }
+            other => panic!("expected the sampling times refused, got {other:?}"),
+        }
+    }
+}

@@ -31,6 +31,13 @@
 //! other systems are kept. Should a prefixed name equal a kept one (states
 //! `x`, `x` and `0.x`), the prefix is repeated until it does not (`0.0.x`,
 //! `1.x`, `0.x`): the renaming never produces a duplicate.
+//!
+//! Sampling times: the systems must all be continuous or all discrete with
+//! one sampling time. Two discrete sampling times count as one when they
+//! differ by at most `1e-9` relative (`|ts_k - ts_0| <= 1e-9 max(ts_k, ts_0)`,
+//! so that `0.1 + 0.2` meets `0.3`); the result carries the sampling time of
+//! the first system (`first`, `a`, `plant`, `systems[0]`). Sampling times
+//! further apart are refused with [`Error::InvalidArgument`] (`"systems"`).
 
 use nalgebra::DMatrix;
 
@@ -67,7 +74,8 @@ pub enum FeedbackSign {
 /// # Errors
 ///
 /// [`Error::InvalidArgument`] when `first` has not as many outputs as
-/// `second` has inputs, or the two sampling times differ; the shape and
+/// `second` has inputs, or the two sampling times differ by more than `1e-9`
+/// relative (the result has the sampling time of `first`); the shape and
 /// finiteness errors of [`StateSpace::new`] for an edited invalid system.
 ///
 /// # Examples
@@ -108,7 +116,8 @@ pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace> {
 /// # Errors
 ///
 /// [`Error::InvalidArgument`] unless `a` and `b` have as many inputs and as
-/// many outputs and the same sampling time; the shape and finiteness errors
+/// many outputs and the same sampling time (to `1e-9` relative; the result
+/// has that of `a`); the shape and finiteness errors
 /// of [`StateSpace::new`] for an edited invalid system.
 ///
 /// # Examples
@@ -154,7 +163,8 @@ pub fn parallel(a: &StateSpace, b: &StateSpace) -> Result<StateSpace> {
 ///
 /// [`Error::InvalidArgument`] unless the controller has as many inputs as
 /// the plant has outputs and as many outputs as the plant has inputs, and
-/// both have the same sampling time; [`Error::AlgebraicLoop`] for an
+/// both have the same sampling time (to `1e-9` relative; the result has that
+/// of `plant`); [`Error::AlgebraicLoop`] for an
 /// ill-posed loop; the shape and finiteness errors of [`StateSpace::new`]
 /// for an edited invalid system.
 ///
@@ -207,7 +217,8 @@ pub fn feedback(
 ///
 /// [`Error::UnknownName`] with `kind: "output"`, listing the outputs of
 /// `first`, for an input of `second` that `first` does not output;
-/// [`Error::InvalidArgument`] when the sampling times differ; the shape and
+/// [`Error::InvalidArgument`] when the sampling times differ by more than
+/// `1e-9` relative (the result has that of `first`); the shape and
 /// finiteness errors of [`StateSpace::new`] for an edited invalid system.
 ///
 /// # Examples
@@ -252,7 +263,8 @@ pub fn series_names(first: &StateSpace, second: &StateSpace) -> Result<StateSpac
 /// the plant does not output, `kind: "input"` for a controller output that
 /// is not a plant input (each listing the plant's names);
 /// [`Error::AlgebraicLoop`] for an ill-posed loop; [`Error::InvalidArgument`]
-/// when the sampling times differ; the shape and finiteness errors of
+/// when the sampling times differ by more than `1e-9` relative (the result
+/// has that of `plant`); the shape and finiteness errors of
 /// [`StateSpace::new`] for an edited invalid system.
 ///
 /// # Examples
@@ -361,7 +373,8 @@ fn closed_loop(
 /// # Errors
 ///
 /// * [`Error::InvalidArgument`] when `systems` is empty, the sampling times
-///   differ, a name repeats in `inputs` or `outputs`, or a system input is
+///   differ by more than `1e-9` relative (the result has the sampling time
+///   of `systems[0]`), a name repeats in `inputs` or `outputs`, or a system input is
 ///   driven neither by an output nor by an external input (a zero input is
 ///   never assumed, so that a misspelt name cannot go unnoticed);
 /// * [`Error::NameClash`] when two systems have an output of the same name;
@@ -495,12 +508,13 @@ impl Stack {
             sys.checked()?;
         }
         let ts = systems.first().and_then(|s| s.ts);
-        if let Some(k) = systems.iter().position(|s| s.ts != ts) {
+        if let Some(k) = systems.iter().position(|s| !same_sampling(s.ts, ts)) {
             return Err(Error::InvalidArgument {
                 name: "systems",
                 reason: format!(
                     "system {k} has sampling time {:?}, system 0 has {ts:?}; \
-                     interconnected systems must all be continuous or share one sampling time",
+                     interconnected systems must all be continuous or share one sampling time \
+                     (to {SAMPLING_TOLERANCE:e} relative)",
                     systems[k].ts
                 ),
             });
@@ -611,6 +625,19 @@ impl Stack {
         } else {
             Error::AlgebraicLoop { signals }
         }
+    }
+}
+
+/// Relative difference up to which two sampling times count as one.
+const SAMPLING_TOLERANCE: f64 = 1e-9;
+
+/// Whether `a` and `b` are both continuous, or both discrete with sampling
+/// times within [`SAMPLING_TOLERANCE`] relative.
+fn same_sampling(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => (a - b).abs() <= SAMPLING_TOLERANCE * a.abs().max(b.abs()),
+        _ => false,
     }
 }
 
