@@ -514,8 +514,8 @@ fn sampling_times_that_differ_by_rounding_are_one() {
             .and_then(|g| g.with_names([format!("x{k}")], [format!("u{k}")], [format!("y{k}")]))
             .expect("discrete")
     };
-    let summed = 0.1 + 0.2; // 0.30000000000000004
-    assert_ne!(summed, 0.3);
+    let summed: f64 = 0.1 + 0.2; // 0.30000000000000004
+    assert_ne!(summed.to_bits(), 0.3f64.to_bits());
     let (g, h) = (sampled(summed, 0), sampled(0.3, 1));
     let h_named = h.clone().with_input_names(["y0"]).expect("one input");
     let fed_back = h
