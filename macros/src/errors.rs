@@ -40,9 +40,77 @@ impl Errors {
     }
 }
 
+/// The known name closest to `name` in edit distance, if one is close: at
+/// most one edit per three characters (at least one), and not a rewrite of
+/// a whole name (`z` is not close to `x`, `k9` not to `k`). Ties go to the
+/// name first in alphabetical order, so that messages do not depend on the
+/// order of declarations.
+pub fn nearest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = name.chars().count().max(3) / 3;
+    known
+        .into_iter()
+        .filter(|k| *k != name)
+        .filter_map(|k| {
+            let d = edit_distance(name, k);
+            let whole = d >= name.chars().count().min(k.chars().count());
+            (d <= limit && !whole).then_some((d, k))
+        })
+        .min()
+        .map(|(_, k)| k)
+}
+
+/// The suffix naming the nearest known name, or nothing (see [`nearest`]).
+pub fn suggestion<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> String {
+    nearest(name, known).map_or_else(String::new, |k| format!("; a similar name is `{k}`"))
+}
+
+/// Edit distance counting insertions, deletions, substitutions and swaps of
+/// two neighbouring characters (`raod` is one edit from `road`), over
+/// characters (the optimal string alignment distance).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    // d[i][j]: distance between the first i characters of a and j of b
+    let mut d: Vec<Vec<usize>> = (0..=a.len())
+        .map(|i| (0..=b.len()).map(|j| if i == 0 { j } else { i }).collect())
+        .collect();
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let substitute = d[i - 1][j - 1] + usize::from(a[i - 1] != b[j - 1]);
+            let mut best = substitute.min(d[i - 1][j] + 1).min(d[i][j - 1] + 1);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Errors;
+    use super::{Errors, edit_distance, nearest};
+
+    #[test]
+    fn nearest_names_are_close_and_not_rewrites() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "ab"), 2);
+        assert_eq!(edit_distance("raod", "road"), 1);
+        assert_eq!(nearest("raod", ["road", "y"]), Some("road"));
+        assert_eq!(nearest("levr", ["lever", "m", "k"]), Some("lever"));
+        assert_eq!(
+            nearest("stiffnes", ["stiffness", "mass"]),
+            Some("stiffness")
+        );
+        // one character replaced whole, or a name of one character: no hint
+        assert_eq!(nearest("z", ["x", "m"]), None);
+        assert_eq!(nearest("k9", ["k", "m"]), None);
+        assert_eq!(nearest("lr", ["m", "j", "k"]), None);
+        // ties by name, whatever the order given
+        assert_eq!(nearest("lr", ["lf", "kr"]), Some("kr"));
+        assert_eq!(nearest("lr", ["kr", "lf"]), Some("kr"));
+        // too far
+        assert_eq!(nearest("damping", ["stiffness"]), None);
+    }
     use proc_macro2::Span;
 
     #[test]

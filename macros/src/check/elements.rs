@@ -7,6 +7,7 @@ use syn::{Expr, Ident};
 use super::lower::{Entity, LabelTarget, Lin, OVERFLOW, Place};
 use super::{Checker, MAX_MEMBERS};
 use crate::element::{Arg, ArgValue, ElementKind, Placement, Spec};
+use crate::errors::suggestion;
 use crate::model::{Element, Linear, Signal, Site};
 use crate::parse::{self, Connection, ElementItem};
 use crate::symbolic::Overflow;
@@ -190,8 +191,13 @@ impl Checker {
         };
         let name = base.to_token_stream().to_string();
         if !self.scope.names.contains_key(&name) {
+            let forces =
+                self.scope.names.iter().filter_map(|(n, e)| {
+                    matches!(e, Entity::ForceInput { .. }).then_some(n.as_str())
+                });
+            let hint = suggestion(&name, forces);
             self.errors
-                .at(base, format!("{what}: unknown input `{name}`"));
+                .at(base, format!("{what}: unknown input `{name}`{hint}"));
             return None;
         }
         let lin = {

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use quote::ToTokens;
 use syn::{BinOp, Expr, Ident, Lit, UnOp};
 
-use crate::errors::Errors;
+use crate::errors::{Errors, suggestion};
 use crate::model::{Linear, Signal};
 use crate::symbolic::{Overflow, Poly, Rational, Symbol};
 
@@ -357,17 +357,32 @@ impl Lowerer<'_> {
             return Some(Lin::constant(Poly::constant(Rational::integer(*v))));
         }
         let Some(entity) = self.scope.names.get(&name).copied() else {
-            let kind = match self.place {
-                Place::Coefficient => "parameter",
-                Place::Port => "coordinate",
-                Place::Output => "name",
+            let what = match self.place {
+                Place::Coefficient => format!("unknown parameter `{name}`"),
+                Place::Port | Place::Output => {
+                    format!("unknown name `{name}`: not a coordinate, parameter or input")
+                }
             };
-            self.err(&ident, format!("unknown {kind} `{name}`"));
+            let hint = suggestion(&name, self.names_allowed_here());
+            self.err(&ident, format!("{what}{hint}"));
             return None;
         };
         let (len, member) = self.member_of(entity, &ident)?;
         let i = self.member_index(entity, &ident, len, index)?;
         Some(member(i))
+    }
+
+    /// The names that may stand at this place: the candidates of a hint.
+    fn names_allowed_here(&self) -> Vec<&str> {
+        let place = self.place;
+        let entities = self.scope.names.iter().filter(move |(_, e)| match e {
+            Entity::Param { .. } => true,
+            Entity::Coord { .. } | Entity::DispInput { .. } => place != Place::Coefficient,
+            Entity::ForceInput { .. } => place == Place::Output,
+            Entity::Output | Entity::Label => false,
+        });
+        let loop_vars = self.scope.loop_vars.iter().map(|(n, _)| n.as_str());
+        entities.map(|(n, _)| n.as_str()).chain(loop_vars).collect()
     }
 
     /// The family size of `entity` and the expression of its `i`-th member
@@ -534,7 +549,11 @@ impl Lowerer<'_> {
         };
         let name = plain_name(base);
         let Some(members) = self.scope.labels.get(&name) else {
-            self.err(base, format!("`{func}`: unknown element label `{name}`"));
+            let hint = suggestion(&name, self.scope.labels.keys().map(String::as_str));
+            self.err(
+                base,
+                format!("`{func}`: unknown element label `{name}`{hint}"),
+            );
             return None;
         };
         let key = match index {
