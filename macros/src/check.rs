@@ -12,6 +12,7 @@
 
 use std::collections::{BTreeSet, HashMap, HashSet};
 
+use quote::ToTokens;
 use syn::{Expr, Ident, Lit};
 
 use crate::errors::Errors;
@@ -49,13 +50,21 @@ pub fn check(decl: &ModelDecl) -> Result<Model, Box<Failed>> {
     }
     cx.declare_outputs(&sections.outputs, &mut HashMap::new(), &[]);
     cx.loop_budget(&sections.elements, &sections.outputs);
+    // the names an element item with errors mentions: its inputs count as
+    // used, so that unused inputs are reported in this same pass
+    let mut mentioned = BTreeSet::new();
     for item in &sections.elements {
+        let before = cx.errors.count();
         cx.items(std::slice::from_ref(*item));
+        if cx.over_budget || cx.errors.count() > before {
+            mentions(item, &mut mentioned);
+        }
     }
     // connectivity and inertia are only meaningful once every element is understood
     if cx.errors.count() == 0 {
         cx.structure(&dof_mass);
     }
+    cx.inputs_used(&mentioned);
     let mut outputs = Vec::new();
     cx.output_items(&sections.outputs, &mut outputs, &mut BTreeSet::new());
     cx.assign_roles(&dof_mass, &outputs);
@@ -95,6 +104,42 @@ struct Checker {
     /// The loops would exceed their budget: none is expanded.
     over_budget: bool,
     declared: Vec<Declared>,
+}
+
+/// Every identifier written in `item` (arguments, ports, loop bounds).
+fn mentions(item: &ElementItem, names: &mut BTreeSet<String>) {
+    fn idents(tokens: proc_macro2::TokenStream, names: &mut BTreeSet<String>) {
+        for tree in tokens {
+            match tree {
+                proc_macro2::TokenTree::Ident(i) => {
+                    names.insert(i.to_string());
+                }
+                proc_macro2::TokenTree::Group(g) => idents(g.stream(), names),
+                _ => {}
+            }
+        }
+    }
+    let expr = |e: &Expr, names: &mut BTreeSet<String>| idents(e.to_token_stream(), names);
+    match item {
+        ElementItem::Element(e) => {
+            for a in &e.args {
+                expr(a, names);
+            }
+            match &e.connection {
+                parse::Connection::Between(a, b) => {
+                    expr(a, names);
+                    expr(b, names);
+                }
+                parse::Connection::On(a) | parse::Connection::At(_, a) => expr(a, names),
+            }
+        }
+        ElementItem::For(l) => {
+            expr(&l.header.range, names);
+            for inner in &l.body {
+                mentions(inner, names);
+            }
+        }
+    }
 }
 
 /// The text of the doc comments among `attrs`, joined into one line.

@@ -17,7 +17,8 @@ fn declaration(index: usize, v: &Var) -> (bool, usize) {
 }
 
 impl Checker {
-    /// Every coordinate connected and with inertia; every input used.
+    /// Every coordinate connected and with inertia (meaningful only once
+    /// every element is understood).
     pub(super) fn structure(&mut self, dof_mass: &[Option<Poly>]) {
         let mut connected = BTreeSet::new();
         let mut inertia: BTreeSet<usize> = dof_mass
@@ -26,26 +27,17 @@ impl Checker {
             .filter(|(_, m)| m.is_some())
             .map(|(i, _)| i)
             .collect();
-        let mut used_w = BTreeSet::new();
-        let mut used_u = BTreeSet::new();
         for e in &self.elements {
             for s in e.port.keys() {
-                match s {
-                    Signal::Q(i) => {
-                        if e.kind.connects() {
-                            connected.insert(*i);
-                        }
-                        if e.kind.gives_inertia() {
-                            inertia.insert(*i);
-                        }
+                if let Signal::Q(i) = s {
+                    if e.kind.connects() {
+                        connected.insert(*i);
                     }
-                    Signal::W(i) => {
-                        used_w.insert(*i);
+                    if e.kind.gives_inertia() {
+                        inertia.insert(*i);
                     }
-                    _ => {}
                 }
             }
-            used_u.extend(e.kind.force_input());
         }
         let mut reported = BTreeSet::new();
         for (i, c) in self.coords.iter().enumerate() {
@@ -63,18 +55,33 @@ impl Checker {
                 );
             }
         }
-        self.inputs_used(&used_w, &used_u);
     }
 
-    /// One report per input declaration that no element uses.
-    fn inputs_used(&mut self, used_w: &BTreeSet<usize>, used_u: &BTreeSet<usize>) {
+    /// One report per input declaration that no element uses. An input is
+    /// used by the ports and force arguments of the elements understood,
+    /// and, whole, by any mention in an element item that had errors
+    /// (`mentioned`, its names): so this check runs beside the name checks
+    /// without reporting an input whose element failed for another reason.
+    pub(super) fn inputs_used(&mut self, mentioned: &BTreeSet<String>) {
+        let mut used_w = BTreeSet::new();
+        let mut used_u = BTreeSet::new();
+        for e in &self.elements {
+            used_w.extend(e.port.keys().filter_map(|s| match s {
+                Signal::W(i) => Some(*i),
+                _ => None,
+            }));
+            used_u.extend(e.kind.force_input());
+        }
         for (list, used, kind) in [
             (&self.disp_inputs, used_w, "displacement"),
             (&self.force_inputs, used_u, "force"),
         ] {
             let mut reported = BTreeSet::new();
             for (i, v) in list.iter().enumerate() {
-                if !used.contains(&i) && reported.insert(declaration(i, v)) {
+                if !used.contains(&i)
+                    && !mentioned.contains(&v.base)
+                    && reported.insert(declaration(i, v))
+                {
                     self.errors.at_span(
                         v.span,
                         format!("{kind} input `{}` is not used by any element", v.name),

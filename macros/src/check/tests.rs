@@ -115,6 +115,33 @@ fn all_errors_are_reported_at_once() {
 }
 
 #[test]
+fn unused_inputs_are_reported_beside_name_errors() {
+    // one pass: the unknown names and the unused input together; an input
+    // written in an element with errors (`w`, in a loop too) is used
+    let errs = errors(parse_quote! {
+        struct Partial {
+            params { m: 1.0, k: 1.0 }
+            dofs { x: mass(m), z[2]: mass(m) }
+            inputs { w: displacement, v[2]: displacement, idle: displacement, push: force }
+            elements {
+                spring(kk) between x, w;
+                for i in 0..2 { spring(k) between z[i], v[i] + q; }
+                force(push) on y;
+            }
+        }
+    });
+    assert_eq!(
+        errs,
+        [
+            "spring: unknown parameter `kk`",
+            "spring: unknown name `q`: not a coordinate, parameter or input",
+            "force: unknown name `y`: not a coordinate, parameter or input",
+            "displacement input `idle` is not used by any element",
+        ]
+    );
+}
+
+#[test]
 fn structural_errors() {
     let errs = errors(parse_quote! {
         struct Loose {
