@@ -83,3 +83,41 @@ fn validate_evaluates_coefficients_written_as_sums() {
         other => panic!("expected the stiffness `k - k2` to be rejected, got {other:?}"),
     }
 }
+
+lumped::model! {
+    /// A bar on a spring at each end, the rear one on a lever arm.
+    pub struct Lever {
+        params { m: 10.0, j: 2.0, k: 100.0, lr: 1.5 }
+        dofs { y: mass(m), theta: inertia(j) }
+        inputs { w: displacement }
+        elements {
+            spring(k) between y, w;
+            spring(k) between y + lr * theta, w;
+        }
+        outputs { rear: y + lr * theta }
+    }
+}
+
+#[test]
+fn validate_refuses_parameters_whose_matrices_overflow() {
+    assert_eq!(Lever::DEFAULT.validate(), Ok(()));
+    // 1e200 is a finite lever arm, but k lr^2 in K is not
+    let long = Lever {
+        lr: 1e200,
+        ..Lever::DEFAULT
+    };
+    assert_eq!(
+        long.validate(),
+        Err(lumped::Error::NonFinite {
+            what: "K",
+            row: 1,
+            col: 1,
+        })
+    );
+    // just below the overflow: k lr^2 = 1e302 is finite
+    let edge = Lever {
+        lr: 1e150,
+        ..Lever::DEFAULT
+    };
+    assert_eq!(edge.validate(), Ok(()));
+}

@@ -265,16 +265,23 @@ fn validate(model: &Model) -> TokenStream {
         /// Checks every parameter: masses, inertias, stiffnesses and dampings
         /// must be positive and finite, divisors in ports finite and nonzero,
         /// the other parameters (lever arms) finite; then every coefficient
-        /// written as a sum (`m1 - m2`) must be positive and finite.
+        /// written as a sum (`m1 - m2`) must be positive and finite; then
+        /// every entry of the matrices (`M`, `C`, `K`, `Kw`, `Cw`, `Fu` and
+        /// the output rows) must be finite, which parameters each in range
+        /// can still break (a lever arm of `1e200` squares to infinity).
         ///
         /// # Errors
         ///
         /// `Error::InvalidParameter` naming the first parameter out of range,
-        /// or the first coefficient (as its expression) that is not positive.
+        /// or the first coefficient (as its expression) that is not positive;
+        /// `Error::NonFinite` naming the first matrix (`"M"`, `"C"`, `"K"`,
+        /// `"Kw"`, `"Cw"`, `"Fu"`, `"outputs.q"`, `"outputs.v"`, `"outputs.a"`,
+        /// `"outputs.w"`, `"outputs.wd"`, `"outputs.u"`) and the entry that
+        /// overflowed.
         pub fn validate(&self) -> ::core::result::Result<(), ::lumped::__private::lumped_model::Error> {
             #(#checks)*
             #(#sums)*
-            ::core::result::Result::Ok(())
+            ::lumped::__private::lumped_model::__private::finite_matrices(self)
         }
     }
 }

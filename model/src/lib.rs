@@ -35,5 +35,5 @@ pub use state_space::{
 #[doc(hidden)]
 pub mod __private {
     pub use crate::linalg::const_solve::dynamic;
-    pub use crate::second_order::unknown_parameter;
+    pub use crate::second_order::{finite_matrices, unknown_parameter};
 }

@@ -476,6 +476,46 @@ pub fn unknown_parameter(name: &str, known: &[&str]) -> crate::Error {
     }
 }
 
+/// Fails with [`Error::NonFinite`](crate::Error::NonFinite) naming the
+/// first matrix of `model` with a NaN or an infinite entry, in the order
+/// `"M"`, `"C"`, `"K"`, `"Kw"`, `"Cw"`, `"Fu"`, `"outputs.q"`, `"outputs.v"`,
+/// `"outputs.a"`, `"outputs.w"`, `"outputs.wd"`, `"outputs.u"`: the last
+/// check of a generated `validate()`, for parameters each in range whose
+/// products overflow (a lever arm of `1e200` squared in `K`).
+///
+/// # Errors
+///
+/// [`Error::NonFinite`](crate::Error::NonFinite) with the matrix and the
+/// position of its first non-finite entry.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{Error, SecondOrderSystem, __private::finite_matrices};
+/// use nalgebra::DMatrix;
+///
+/// let one = DMatrix::from_element(1, 1, 1.0);
+/// let sys = SecondOrderSystem::new(one.clone(), DMatrix::zeros(1, 1), one)?;
+/// assert_eq!(finite_matrices(&sys), Ok(()));
+/// # Ok::<(), Error>(())
+/// ```
+pub fn finite_matrices<S: SecondOrderModel + ?Sized>(model: &S) -> Result<()> {
+    use crate::check::finite;
+    finite("M", &model.m())?;
+    finite("C", &model.c())?;
+    finite("K", &model.k())?;
+    finite("Kw", &model.kw())?;
+    finite("Cw", &model.cw())?;
+    finite("Fu", &model.fu())?;
+    let out = model.outputs();
+    finite("outputs.q", &out.q)?;
+    finite("outputs.v", &out.v)?;
+    finite("outputs.a", &out.a)?;
+    finite("outputs.w", &out.w)?;
+    finite("outputs.wd", &out.wd)?;
+    finite("outputs.u", &out.u)
+}
+
 /// Names as owned strings (model names are read as `&str` and stored owned).
 pub(crate) fn owned_names<I>(names: I) -> Vec<String>
 where
