@@ -134,3 +134,52 @@ fn bad_input_is_reported() {
         Err(Error::NoStabilizingSolution { .. })
     ));
 }
+
+/// A deterministic standard normal stream (SplitMix64 and Box-Muller).
+struct Normal(u64);
+
+impl Normal {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    fn sample(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+#[test]
+fn an_inaccurate_solution_is_an_error_not_ok() {
+    // Random pairs with few inputs are numerically nearly uncontrollable and
+    // X is not determined in double precision. A 100 x 100 A and 100 x 3 B,
+    // standard normal (this stream, seed 0), Q = R = I, returned Ok with a
+    // relative residual of 3.6e-2 and ||X|| = 6e13 (SciPy: 1.3e-3, neither
+    // closed loop stable); 30 Newton-Kleinman steps keep none. The smaller
+    // 30 x 1 case below behaves alike and is refused, naming the threshold
+    // and the smallest residual reached.
+    let (n, m) = (30, 1);
+    let mut normal = Normal(0);
+    let a = DMatrix::from_fn(n, n, |_, _| normal.sample());
+    let b = DMatrix::from_fn(n, m, |_, _| normal.sample());
+    match care(&a, &b, &DMatrix::identity(n, n), &DMatrix::identity(m, m)) {
+        Err(Error::NoConvergence {
+            algorithm,
+            residual,
+            ..
+        }) => {
+            assert!(
+                algorithm.contains("Newton-Kleinman") && algorithm.contains("1.49e-8 (sqrt eps)"),
+                "{algorithm}"
+            );
+            assert!(residual > 1.49e-8 && residual < 1.0, "{residual:e}");
+            eprintln!("30 x 1: refused with residual {residual:e}");
+        }
+        other => panic!("expected the inaccurate solution refused, got {other:?}"),
+    }
+}

@@ -55,6 +55,17 @@ const STABILITY_MARGIN: f64 = 1e3 * f64::EPSILON;
 /// Largest number of Newton-Kleinman refinement steps.
 const REFINEMENT_STEPS: usize = 4;
 
+/// Largest relative residual of a solution returned: `sqrt(eps) = 2^-26`.
+/// The CAREX collection ends below `1e-10` (at most `3.1e-11`, CAREX 7); a
+/// residual above this after refinement means `X` is not determined in
+/// double precision (a random `100 x 3` pair: `||X|| = 6e13`, residual
+/// `3.6e-2`, SciPy's `1.3e-3`, neither closed loop stable).
+const RESIDUAL_LIMIT: f64 = 1.490_116_119_384_765_6e-8;
+
+/// The [`Error::NoConvergence`] algorithm of a residual above [`RESIDUAL_LIMIT`].
+const REFINEMENT: &str =
+    "Newton-Kleinman refinement of the CARE to relative residual 1.49e-8 (sqrt eps)";
+
 /// The stabilizing solution of a CARE with its gain, closed-loop poles and
 /// residual (see [`care`]).
 ///
@@ -128,7 +139,13 @@ impl CareSolution {
 /// * [`Error::NoStabilizingSolution`] when `(A, B)` is not stabilizable (the
 ///   uncontrollable mode is named) or the Hamiltonian has eigenvalues on the
 ///   imaginary axis (a mode on the axis that `Q` does not see);
-/// * [`Error::NoConvergence`] when the doubling does not converge.
+/// * [`Error::NoConvergence`] when the doubling does not converge, or when
+///   no attempt (every Cayley parameter, then the matrix sign function)
+///   brings the relative residual (see [`CareSolution::residual`]) down to
+///   `sqrt(eps) = 1.49e-8` after its Newton-Kleinman steps: the algorithm
+///   names that threshold and `residual` is the smallest one reached (`X`
+///   is then not determined in double precision, as for a random `100 x 3`
+///   pair with `||X||` near `1e14`).
 ///
 /// # Examples
 ///
@@ -159,9 +176,22 @@ pub fn care(
 ) -> Result<CareSolution> {
     let data = Data::checked(a, b, q, r)?;
     let mut last = None;
+    // the smallest residual above the limit, should no attempt reach it
+    let mut inaccurate: Option<f64> = None;
+    let mut keep = |sol: CareSolution| -> Option<CareSolution> {
+        if sol.residual <= RESIDUAL_LIMIT {
+            return Some(sol);
+        }
+        inaccurate = Some(inaccurate.map_or(sol.residual, |r| r.min(sol.residual)));
+        None
+    };
     for gamma in data.gammas() {
         match data.solve(gamma) {
-            Ok(sol) => return Ok(sol),
+            Ok(sol) => {
+                if let Some(sol) = keep(sol) {
+                    return Ok(sol);
+                }
+            }
             Err(err @ Error::NoStabilizingSolution { .. })
             | Err(err @ Error::NoConvergence { .. })
             | Err(err @ Error::Singular { .. }) => {
@@ -171,12 +201,21 @@ pub fn care(
         }
     }
     // the doubling broke down for every gamma (a huge, ill-conditioned X, as
-    // CAREX 17): the matrix sign function of the Hamiltonian, refined
+    // CAREX 17), or left a large residual: the matrix sign function of the
+    // Hamiltonian, refined
     if let Some(x) = sign_function_solution(data.a, &data.g, &data.q)
         && let Ok((x, refinements)) = data.refine(x)
         && let Ok(sol) = data.finish(x, refinements)
+        && let Some(sol) = keep(sol)
     {
         return Ok(sol);
+    }
+    if let Some(residual) = inaccurate {
+        return Err(Error::NoConvergence {
+            algorithm: REFINEMENT,
+            iterations: REFINEMENT_STEPS,
+            residual,
+        });
     }
     Err(data.explain_failure(last))
 }
@@ -422,5 +461,16 @@ impl<'a> Data<'a> {
                 reason: "no Cayley parameter left to try".to_owned(),
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{REFINEMENT, RESIDUAL_LIMIT};
+
+    #[test]
+    fn the_residual_limit_is_sqrt_eps_as_the_message_says() {
+        assert_eq!(RESIDUAL_LIMIT.to_bits(), f64::EPSILON.sqrt().to_bits());
+        assert!(REFINEMENT.contains(&format!("{RESIDUAL_LIMIT:.2e}")));
     }
 }
