@@ -355,16 +355,21 @@ fn profile_heights_are_exact_at_far_distances_and_high_frequencies() {
         assert_eq!(p.height(x).to_bits(), phase0.to_bits(), "x = {x}");
     }
     assert!(phase0.abs() <= a && phase0.is_finite());
-    // n = 0.75 cycle/m at x = 2^60 + 2/3... : 0.75 * 2^60 is whole; at
-    // x = 2^52 + 0.5, n x = 0.75 2^52 + 0.375 keeps its fraction 0.375,
-    // which the rounded product (0.75 2^52 + 0.375 is exact here) and
-    // cos(2π n x) in f64 (phase ~ 2e16 rad) would lose entirely
+    // n = 0.75 cycle/m: at x = 2^52, n x = 3 2^50 is whole; at
+    // x = 2^51 + 0.5, n x = 3 2^49 + 0.375 needs 54 bits, so the rounded
+    // product loses the fraction 0.375 that the exact reduction keeps
+    // (cos(2π n x) in f64, a phase of 1e16 rad, keeps none of it)
     let q = Profile::sinusoids(Iso8608::C, 0.7, 0.8, 0.75, 5).expect("one sinusoid");
     assert_eq!(q.frequencies(), [0.75]);
     let a = q.amplitudes()[0];
     let phi = (q.height(0.0) / a).acos(); // the drawn phase, up to its sign
-    let x = 2f64.powi(52) + 0.5;
-    let want = [a * (2.0 * PI * 0.375 + phi).cos(), a * (2.0 * PI * 0.375 - phi).cos()];
+    assert!((q.height(2f64.powi(52)) - q.height(0.0)).abs() <= 1e-15 * a);
+    let x = 2f64.powi(51) + 0.5;
+    assert_ne!((0.75 * x).fract(), 0.375);
+    let want = [
+        a * (2.0 * PI * 0.375 + phi).cos(),
+        a * (2.0 * PI * 0.375 - phi).cos(),
+    ];
     let got = q.height(x);
     assert!(
         want.iter().any(|w| (got - w).abs() <= 1e-12 * a),
