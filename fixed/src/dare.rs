@@ -28,7 +28,11 @@ pub const DARE_RESIDUAL_LIMIT: f64 = 1e-8;
 /// `H_0 = Q`, `H` tends to `X` quadratically. It stops once `‖A_k‖₁` has
 /// fallen below `1e-8 ‖A‖₁` (the error left in `H` is about the square of
 /// that ratio) and the change of `H` is below `1e-14 ‖H‖₁` or no longer
-/// falls. The result is then checked: the relative residual
+/// falls. Up to two Newton steps follow (Hewer's iteration as a defect
+/// correction: `E - Ac' E Ac = res(X)`, `Ac = A - B K`, each solved by
+/// squared Smith iterations), kept while they lower the residual; they
+/// recover the digits the doubling loses when `I + G H` is ill-conditioned
+/// (`Q = 1e8 I`). The result is then checked: the relative residual
 /// `‖res‖₁ / (‖Q‖₁ + ‖A' X A‖₁ + ‖X‖₁)` must be at most
 /// [`DARE_RESIDUAL_LIMIT`] and `A - B K` must pass [`is_stable_discrete`].
 ///
@@ -91,17 +95,28 @@ pub const fn dlqr<const N: usize, const M: usize>(
     if M > 0 && ldlt_min_pivot(&r) <= 0.0 {
         panic!("dlqr: R is not positive definite");
     }
-    let x = riccati(a, b, &q, &r);
-    let bt_x = tmul(b, &x);
-    let s = mat::add(&r, &mul(&bt_x, b));
-    let Some(k) = solve(&s, &mul(&bt_x, a)) else {
-        panic!("dlqr: R + B' X B is singular");
-    };
-    // residual A' X A - X - (A' X B) K + Q
-    let atxa = tmul(a, &mul(&x, a));
-    let atxb = tmul(a, &mul(&x, b));
-    let res = mat::add(&mat::sub(&mat::sub(&atxa, &x), &mul(&atxb, &k)), &q);
-    let scale = norm1(&q) + norm1(&atxa) + norm1(&x);
+    let mut x = riccati(a, b, &q, &r);
+    let mut k = gain(a, b, &r, &x);
+    let mut res = residual(a, b, &q, &x, &k);
+    // Newton (Hewer) steps as defect corrections: E - Ac' E Ac = res(X),
+    // Ac = A - B K; kept while they lower the residual
+    let mut step = 0;
+    while step < NEWTON_STEPS {
+        let closed = mat::sub(a, &mul(b, &k));
+        let Some(e) = stein(&closed, &res.0) else {
+            break;
+        };
+        let x_next = symmetrize(&mat::add(&x, &e));
+        let k_next = gain(a, b, &r, &x_next);
+        let res_next = residual(a, b, &q, &x_next, &k_next);
+        let (now, next) = (norm1(&res.0), norm1(&res_next.0));
+        if next.is_nan() || next >= now {
+            break;
+        }
+        (x, k, res) = (x_next, k_next, res_next);
+        step += 1;
+    }
+    let (res, scale) = res;
     let residual = norm1(&res);
     if residual.is_nan() || residual > DARE_RESIDUAL_LIMIT * scale {
         panic!("dlqr: the Riccati residual check failed (no accurate stabilizing solution)");
@@ -111,6 +126,60 @@ pub const fn dlqr<const N: usize, const M: usize>(
         panic!("dlqr: no stabilizing solution: A - B K is not stable");
     }
     mat(k)
+}
+
+/// Newton steps after the doubling, at most.
+const NEWTON_STEPS: u32 = 6;
+
+/// `K = (R + B' X B)^-1 B' X A`.
+const fn gain<const N: usize, const M: usize>(
+    a: &Cols<N, N>,
+    b: &Cols<N, M>,
+    r: &Cols<M, M>,
+    x: &Cols<N, N>,
+) -> Cols<M, N> {
+    let bt_x = tmul(b, x);
+    let s = mat::add(r, &mul(&bt_x, b));
+    let Some(k) = solve(&s, &mul(&bt_x, a)) else {
+        panic!("dlqr: R + B' X B is singular");
+    };
+    k
+}
+
+/// The residual `Q + A' X A - X - (A' X B) K` and the scale it is judged
+/// by, `‖Q‖₁ + ‖A' X A‖₁ + ‖X‖₁`.
+const fn residual<const N: usize, const M: usize>(
+    a: &Cols<N, N>,
+    b: &Cols<N, M>,
+    q: &Cols<N, N>,
+    x: &Cols<N, N>,
+    k: &Cols<M, N>,
+) -> (Cols<N, N>, f64) {
+    let atxa = tmul(a, &mul(x, a));
+    let atxb = tmul(a, &mul(x, b));
+    let res = symmetrize(&mat::add(&mat::sub(&mat::sub(&atxa, x), &mul(&atxb, k)), q));
+    (res, norm1(q) + norm1(&atxa) + norm1(x))
+}
+
+/// `E = sum_k (Ac')^k F Ac^k`, the solution of `E - Ac' E Ac = F`, by
+/// squared Smith iterations; `None` unless `Ac^(2^j)` falls below `1e-8`
+/// within 64 doublings with finite iterates.
+const fn stein<const N: usize>(ac: &Cols<N, N>, f: &Cols<N, N>) -> Option<Cols<N, N>> {
+    let mut e = *f;
+    let mut ak = *ac;
+    let mut j = 0;
+    while j < 64 {
+        e = symmetrize(&mat::add(&e, &tmul(&ak, &mul(&e, &ak))));
+        ak = mul(&ak, &ak);
+        if !(mat::all_finite(&e) && mat::all_finite(&ak)) {
+            return None;
+        }
+        if norm1(&ak) <= 1e-8 {
+            return Some(e);
+        }
+        j += 1;
+    }
+    None
 }
 
 /// The doubling iteration for `X` (see [`dlqr`]).

@@ -141,6 +141,21 @@ pub(crate) const fn scale<const R: usize, const C: usize>(s: f64, a: &Cols<R, C>
     out
 }
 
+/// `|A|` entrywise.
+pub(crate) const fn abs<const R: usize, const C: usize>(a: &Cols<R, C>) -> Cols<R, C> {
+    let mut out = *a;
+    let mut c = 0;
+    while c < C {
+        let mut r = 0;
+        while r < R {
+            out[c][r] = out[c][r].abs();
+            r += 1;
+        }
+        c += 1;
+    }
+    out
+}
+
 /// `(A + A') / 2`.
 pub(crate) const fn symmetrize<const N: usize>(a: &Cols<N, N>) -> Cols<N, N> {
     let mut out = *a;

@@ -23,14 +23,14 @@ const MAX_DOUBLINGS: u32 = 64;
 ///   pivots of their `L D L'` factorizations are all at least `1/2`
 ///   (exactly, `P >= I` and `S = I - tail`);
 /// * the rounding error of forming `S`, bounded by
-///   `(2 N + 4) eps ‖P‖₁ (1 + ‖A‖₁²)`, is at most `1/4`.
+///   `(2 N + 4) eps ‖ |P| + |A'| |P| |A| ‖₁`, is at most `1/4`.
 ///
 /// Then `P > 0` and `P - A' P A > 0` hold up to rounding of the stated
 /// margin, a Lyapunov certificate of `ρ(A) < 1`. Since
 /// `‖P‖ >= 1 / (1 - ρ(A)²)`, the last condition makes it answer `false`
-/// for every spectral radius above about `1 - 25 (2 N + 4) (1 + ‖A‖₁²) eps`
-/// (about `1 - 1e-12` for a 5-state loop): a pole within rounding of the
-/// circle counts as unstable. It also answers `false` when `A` holds a
+/// for every spectral radius above about `1 - 4 (2 N + 4) eps`
+/// (`1 - 1.2e-14` for 5 states; further from the circle where `A` is far
+/// from normal): a pole within rounding of the circle counts as unstable. It also answers `false` when `A` holds a
 /// value that is not finite, and for a stable but strongly non-normal `A`
 /// whose `‖P‖₁` exceeds the bound. A `0 x 0` matrix is stable.
 ///
@@ -60,8 +60,10 @@ pub const fn is_stable_discrete<const N: usize>(a: &SMatrix<f64, N, N>) -> bool 
         return false;
     };
     let s = symmetrize(&mat::sub(&p, &tmul(a, &mul(&p, a))));
-    let norm_a = norm1(a);
-    let bound = (2 * N + 4) as f64 * f64::EPSILON * norm1(&p) * (1.0 + norm_a * norm_a);
+    // rounding of P - A' P A: at most gamma (|P| + |A'| |P| |A|) entrywise
+    let (abs_a, abs_p) = (mat::abs(a), mat::abs(&p));
+    let magnitude = mat::add(&abs_p, &tmul(&abs_a, &mul(&abs_p, &abs_a)));
+    let bound = (2 * N + 4) as f64 * f64::EPSILON * norm1(&magnitude);
     bound <= 0.25 && ldlt_min_pivot(&p) >= 0.5 && ldlt_min_pivot(&s) >= 0.5
 }
 
