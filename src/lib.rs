@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub use lumped_fixed as fixed;
 pub use lumped_macros::model;
 pub use lumped_model::*;
 pub use nalgebra;
@@ -35,4 +36,6 @@ pub mod guide {
     pub mod architecture {}
     #[doc = include_str!("../docs/reliability.md")]
     pub mod reliability {}
+    #[doc = include_str!("../docs/fixed.md")]
+    pub mod fixed {}
 }

@@ -76,7 +76,7 @@ pub const DARE_RESIDUAL_LIMIT: f64 = 1e-8;
 /// const K: SMatrix<f64, 1, 2> = dlqr(
 ///     &SMatrix::<f64, 2, 2>::new(2.0, 0.0, 0.0, 0.5),
 ///     &SMatrix::<f64, 2, 1>::new(0.0, 1.0),
-///     &SMatrix::<f64, 2, 2>::identity(),
+/// &SMatrix::<f64, 2, 2>::new(1.0, 0.0, 0.0, 1.0),
 ///     &SMatrix::<f64, 1, 1>::new(1.0),
 /// );
 /// ```

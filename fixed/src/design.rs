@@ -410,3 +410,79 @@ pub const fn observer_controller<const N: usize, const M: usize, const P: usize>
         ts: sys.ts,
     }
 }
+
+/// The state weight `Q = sum_p w_p c_p' c_p` that charges each output
+/// `y_p = c_p x` (the rows of `C`) by its weight: with Bryson's rule,
+/// `w_p = 1 / (largest acceptable y_p)^2`. On a system from
+/// [`augment_integral`] the integrals are outputs too, so one call weights
+/// both the outputs and their integrals.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_fixed::output_weight;
+/// use nalgebra::SMatrix;
+///
+/// const C: SMatrix<f64, 2, 2> = SMatrix::<f64, 2, 2>::new(1.0, -1.0, 0.0, 1.0);
+/// const Q: SMatrix<f64, 2, 2> = output_weight(&C, [4.0, 1.0]);
+/// assert_eq!(Q, SMatrix::<f64, 2, 2>::new(4.0, -4.0, -4.0, 5.0));
+/// ```
+pub const fn output_weight<const P: usize, const N: usize>(
+    c: &SMatrix<f64, P, N>,
+    weights: [f64; P],
+) -> SMatrix<f64, N, N> {
+    let c = &c.data.0;
+    let mut q = [[0.0; N]; N];
+    let mut j = 0;
+    while j < N {
+        let mut i = 0;
+        while i < N {
+            let mut s = 0.0;
+            let mut p = 0;
+            while p < P {
+                s += weights[p] * c[i][p] * c[j][p];
+                p += 1;
+            }
+            q[j][i] = s;
+            i += 1;
+        }
+        j += 1;
+    }
+    mat(q)
+}
+
+/// `A'` in `const` context (nalgebra's `transpose` is not a `const fn`):
+/// the observer gain of [`observer_controller`] is the transpose of a
+/// [`dlqr`](crate::dlqr) gain on `(A', C')`.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_fixed::transpose;
+/// use nalgebra::SMatrix;
+///
+/// const A: SMatrix<f64, 1, 2> = SMatrix::<f64, 1, 2>::new(1.0, 2.0);
+/// const AT: SMatrix<f64, 2, 1> = transpose(&A);
+/// assert_eq!(AT, SMatrix::<f64, 2, 1>::new(1.0, 2.0));
+/// ```
+pub const fn transpose<const R: usize, const C: usize>(
+    a: &SMatrix<f64, R, C>,
+) -> SMatrix<f64, C, R> {
+    mat(mat::transpose(&a.data.0))
+}
+
+/// The `N x N` identity in `const` context (nalgebra's `identity` is not a
+/// `const fn`).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_fixed::identity;
+/// use nalgebra::SMatrix;
+///
+/// const I: SMatrix<f64, 3, 3> = identity();
+/// assert_eq!(I, SMatrix::<f64, 3, 3>::identity());
+/// ```
+pub const fn identity<const N: usize>() -> SMatrix<f64, N, N> {
+    mat(mat::identity())
+}

@@ -58,7 +58,8 @@ mod zoh;
 pub use controller::{Controller, Form, Scalar};
 pub use dare::{DARE_RESIDUAL_LIMIT, dlqr};
 pub use design::{
-    augment_integral, closed_loop, index_of, integral_state_feedback, observer_controller, select,
+    augment_integral, closed_loop, identity, index_of, integral_state_feedback,
+    observer_controller, output_weight, select, transpose,
 };
 pub use stable::is_stable_discrete;
 pub use zoh::{FixedDiscrete, zoh};

@@ -11,6 +11,7 @@ mod check;
 pub mod comfort;
 pub mod control;
 mod error;
+mod fixed;
 mod linalg;
 pub mod metrics;
 pub mod modal;

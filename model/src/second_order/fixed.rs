@@ -76,6 +76,39 @@ impl<const N: usize, const M: usize, const P: usize> FixedStateSpace<N, M, P> {
             dynamic(&self.d),
         )
     }
+
+    /// The zero-order-hold discretization at the sampling time `ts`, in
+    /// `const` context: [`lumped_fixed::zoh`] of the four matrices
+    /// (`Ad = e^(A ts)`, `Bd = ∫₀^ts e^(A s) ds B`, `C`, `D` unchanged), as
+    /// accurate as [`StateSpace::discretize`] with
+    /// [`Discretization::Zoh`](crate::Discretization::Zoh).
+    ///
+    /// # Panics
+    ///
+    /// When `ts` is not positive and finite, a matrix holds a value that is
+    /// not finite, or the exponential overflows (a compile error in a
+    /// `const` item).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::FixedStateSpace;
+    /// use lumped_fixed::FixedDiscrete;
+    /// use nalgebra::SMatrix;
+    ///
+    /// const SYS: FixedStateSpace<1, 1, 1> = FixedStateSpace {
+    ///     a: SMatrix::<f64, 1, 1>::new(-2.0),
+    ///     b: SMatrix::<f64, 1, 1>::new(2.0),
+    ///     c: SMatrix::<f64, 1, 1>::new(1.0),
+    ///     d: SMatrix::<f64, 1, 1>::new(0.0),
+    /// };
+    /// const D: FixedDiscrete<1, 1, 1> = SYS.zoh(0.5);
+    /// assert!((D.a[(0, 0)] - (-1.0f64).exp()).abs() < 1e-16);
+    /// assert!((D.b[(0, 0)] - (1.0 - (-1.0f64).exp())).abs() < 1e-16);
+    /// ```
+    pub const fn zoh(&self, ts: f64) -> lumped_fixed::FixedDiscrete<N, M, P> {
+        lumped_fixed::zoh(&self.a, &self.b, &self.c, &self.d, ts)
+    }
 }
 
 /// A second-order model `M q'' + C q' + K q = -Kw w - Cw w' + Fu u` with
