@@ -112,8 +112,12 @@ fn const_dlqr_gain_equals_the_runtime_design() {
     let lqr = runtime_dlqr(&force.a, &force.b, &q, &r).expect("dlqr");
     let error = relative(&dynamic(&K), lqr.gain());
     let poles = lqr.closed_loop_poles();
-    let nearest = poles.iter().fold(f64::INFINITY, |m, p| m.min((p - 1.0).norm()));
-    println!("seat gain {K:.6e}\nconst vs run-time {error:.1e}; closed-loop poles {poles:?}, nearest to 1 at {nearest:.1e}");
+    let nearest = poles
+        .iter()
+        .fold(f64::INFINITY, |m, p| m.min((p - 1.0).norm()));
+    println!(
+        "seat gain {K:.6e}\nconst vs run-time {error:.1e}; closed-loop poles {poles:?}, nearest to 1 at {nearest:.1e}"
+    );
     assert!(error <= 1e-9, "{error:e}");
     assert!(relative(&dynamic(&AUG.a), &force.a) <= 1e-15);
 }
@@ -315,7 +319,10 @@ fn f32_observer_controller_shift_against_delta() {
     // The shift form keeps the design: its poles move by 4e-8, 2e-6 of
     // their distance to z = 1; the delta form does no better here, the
     // large off-diagonal entries of A (the gains) dominate the rounding.
-    assert!(d_shift <= 1e-7 && d_delta <= 2e-7, "{d_shift:e} {d_delta:e}");
+    assert!(
+        d_shift <= 1e-7 && d_delta <= 2e-7,
+        "{d_shift:e} {d_delta:e}"
+    );
     assert!(nearest > 1e-2);
 }
 
@@ -328,7 +335,10 @@ fn delta_form_keeps_a_pole_within_1e_5_of_one_that_f32_shift_loses() {
     let one = SMatrix::<f64, 1, 1>::new(1.0);
     let shift_pole = f64::from(p as f32);
     let delta_pole = 1.0 + TS * f64::from(((p - 1.0) / TS) as f32);
-    let (e_shift, e_delta) = ((shift_pole - p).abs() / (1.0 - p), (delta_pole - p).abs() / (1.0 - p));
+    let (e_shift, e_delta) = (
+        (shift_pole - p).abs() / (1.0 - p),
+        (delta_pole - p).abs() / (1.0 - p),
+    );
     println!("pole 1 - 1e-5 in f32: (1 - p) off by {e_shift:.1e} (shift), {e_delta:.1e} (delta)");
     assert!(e_shift > 1e-3 && e_delta < 1e-6, "{e_shift:e} {e_delta:e}");
     // Either form's f32 *state* stalls where its increment falls below half
@@ -342,5 +352,8 @@ fn delta_form_keeps_a_pole_within_1e_5_of_one_that_f32_shift_loses() {
         yd = delta.step(&[1.0])[0];
     }
     println!("after 1000 s: shift {ys}, delta {yd}");
-    assert!((0.99..0.999).contains(&ys) && (0.99..0.999).contains(&yd), "{ys} {yd}");
+    assert!(
+        (0.99..0.999).contains(&ys) && (0.99..0.999).contains(&yd),
+        "{ys} {yd}"
+    );
 }
