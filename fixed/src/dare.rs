@@ -38,7 +38,15 @@ pub const DARE_RESIDUAL_LIMIT: f64 = 1e-8;
 ///
 /// `Q` should be symmetric positive semidefinite (it is symmetrized; an
 /// indefinite `Q` is not rejected as such but the checks above catch a
-/// solution that is not stabilizing).
+/// solution that is not stabilizing), and it must weight every unstable
+/// mode: doubling from `H_0 = Q` stays at a solution that leaves an
+/// unweighted unstable mode alone (with `Q = 0`, at `X = 0`), and this
+/// function then panics where the run-time `dlqr`, which restarts Newton's
+/// method from a regularized problem, finds the stabilizing solution.
+/// Nor does it shift the equation when `R` is badly conditioned, as the
+/// run-time solver does: with `Q = diag(1e-8, 1, 1e8)` and
+/// `R = diag(1e8, 1e-8)` the doubling loses every digit and the checks
+/// reject the result.
 ///
 /// # Panics
 ///

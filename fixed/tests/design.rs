@@ -264,3 +264,27 @@ fn stability_near_the_circle_is_decided_to_a_stated_margin() {
     )));
     assert!(is_stable_discrete(&SMatrix::<f64, 0, 0>::zeros()));
 }
+
+#[test]
+fn dlqr_rejects_an_unweighted_unstable_mode_the_runtime_solves() {
+    // x[k+1] = 1.5 x + u with Q = 0: the stabilizing solution is X = 1.25
+    // (K = 1.5 X / (1 + X), the pole mirrored to 1 / 1.5); the doubling stays at X = 0
+    let (a, b, q, r) = (
+        DMatrix::from_element(1, 1, 1.5),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::from_element(1, 1, 0.0),
+        DMatrix::from_element(1, 1, 1.0),
+    );
+    let run = control::dlqr(&a, &b, &q, &r).expect("run-time");
+    let pole = 1.5 - run.gain()[(0, 0)];
+    assert!((pole - 1.0 / 1.5).abs() < 1e-12, "{pole}");
+    let caught = std::panic::catch_unwind(|| {
+        dlqr(
+            &fixed::<1, 1>(&a),
+            &fixed::<1, 1>(&b),
+            &fixed::<1, 1>(&q),
+            &fixed::<1, 1>(&r),
+        )
+    });
+    assert!(caught.is_err());
+}
