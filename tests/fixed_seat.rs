@@ -120,6 +120,9 @@ fn const_dlqr_gain_equals_the_runtime_design() {
     );
     assert!(error <= 1e-9, "{error:e}");
     assert!(relative(&dynamic(&AUG.a), &force.a) <= 1e-15);
+    // the compiler's evaluation and a run-time call of the same const fn agree to the bit
+    let at_run_time = dlqr(&std::hint::black_box(AUG).a, &AUG.b, &Q, &R);
+    assert_eq!(at_run_time, K);
 }
 
 /// One closed-loop run: the ZOH plant (inputs `[w, u]`) and a controller
