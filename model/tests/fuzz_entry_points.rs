@@ -460,7 +460,7 @@ fn record() -> impl Strategy<Value = Vec<f64>> {
 fn sampling_rate() -> impl Strategy<Value = f64> {
     prop_oneof![
         4 => prop_oneof![Just(1000.0), Just(400.0), Just(400.4), Just(2.52), Just(3.0), Just(10.0)],
-        2 => (0.1..1e5_f64),
+        2 => 0.1..1e5_f64,
         1 => prop_oneof![Just(0.0), Just(-1.0), Just(f64::NAN), Just(1e300), Just(5e-324)],
     ]
 }

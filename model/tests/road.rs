@@ -365,7 +365,7 @@ fn profile_heights_are_exact_at_far_distances_and_high_frequencies() {
     let phi = (q.height(0.0) / a).acos(); // the drawn phase, up to its sign
     assert!((q.height(2f64.powi(52)) - q.height(0.0)).abs() <= 1e-15 * a);
     let x = 2f64.powi(51) + 0.5;
-    assert_ne!((0.75 * x).fract(), 0.375);
+    assert_ne!((0.75 * x).fract().to_bits(), 0.375f64.to_bits());
     let want = [
         a * (2.0 * PI * 0.375 + phi).cos(),
         a * (2.0 * PI * 0.375 - phi).cos(),
