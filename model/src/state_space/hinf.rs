@@ -68,7 +68,8 @@ impl StateSpace {
     /// # Errors
     ///
     /// [`Error::Unstable`] naming a pole on or beyond the stability boundary
-    /// (the norm is infinite), [`Error::NoConvergence`] when the iteration or
+    /// (the norm is infinite; the margin is relative to each pole's modulus,
+    /// as for [`StateSpace::h2_norm`]), [`Error::NoConvergence`] when the iteration or
     /// an eigenvalue computation fails, the errors of [`StateSpace::new`] for
     /// an invalid system.
     ///

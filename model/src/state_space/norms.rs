@@ -33,7 +33,9 @@ impl StateSpace {
     ///
     /// [`Error::Shape`], [`Error::NonFinite`], [`Error::NotSymmetric`] for a
     /// bad `w`; [`Error::Unstable`] naming the pole on or beyond the stability
-    /// boundary; [`Error::Infinite`] for a continuous system whose
+    /// boundary (a real part not below `-1000 eps` times the pole's modulus,
+    /// so that the slow poles of a stiff system count as stable and a pole at
+    /// `0` or on the imaginary axis does not); [`Error::Infinite`] for a continuous system whose
     /// feedthrough sees the noise (`D W D' != 0`: white noise passed straight
     /// to the output has infinite variance); the errors of
     /// [`StateSpace::new`] for an invalid system.
@@ -92,7 +94,9 @@ impl StateSpace {
     /// # Errors
     ///
     /// [`Error::Unstable`] naming the pole on or beyond the stability
-    /// boundary, [`Error::Infinite`] for a continuous system with `D != 0`,
+    /// boundary (a real part not below `-1000 eps` times the pole's modulus,
+    /// so that the slow poles of a stiff system count as stable and a pole at
+    /// `0` or on the imaginary axis does not), [`Error::Infinite`] for a continuous system with `D != 0`,
     /// the errors of [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
@@ -141,22 +145,22 @@ impl StateSpace {
         Lyapunov::new(kind, &self.a)?.solve(&sym(q))
     }
 
-    /// Fails with [`Error::Unstable`] on the least stable pole when it is on
-    /// or beyond the boundary (to a relative margin of `1000 eps`).
+    /// Fails with [`Error::Unstable`] on the least stable pole that is on or
+    /// beyond the boundary, each pole judged on its own scale (see
+    /// [`require_stable_pole`]: a relative margin of `1000 eps`).
     pub(crate) fn require_stable(&self) -> Result<()> {
-        if self.is_discrete() {
-            let poles = eigenvalues(&self.a, Order::DecreasingModulus)?;
-            match poles.first() {
-                Some(&z) => require_stable_pole(Kind::Discrete, z, self.a.amax()),
-                None => Ok(()),
-            }
+        let (kind, order) = if self.is_discrete() {
+            (Kind::Discrete, Order::DecreasingModulus)
         } else {
-            let poles = eigenvalues(&self.a, Order::AscendingReal)?;
-            match poles.last() {
-                Some(&s) => require_stable_pole(Kind::Continuous, s, self.a.amax()),
-                None => Ok(()),
-            }
+            (Kind::Continuous, Order::AscendingReal)
+        };
+        let mut poles = eigenvalues(&self.a, order)?;
+        if !self.is_discrete() {
+            poles.reverse(); // the rightmost first
         }
+        poles
+            .into_iter()
+            .try_for_each(|pole| require_stable_pole(kind, pole))
     }
 }
 

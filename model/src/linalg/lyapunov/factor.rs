@@ -44,7 +44,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::{Kind, Lyapunov, load, operator, require_stable_pole, small_solve, store};
+use super::{Kind, Lyapunov, load, require_stable_pole, small_sylvester, store};
 use crate::check::all_finite;
 use crate::{Error, Result, check};
 
@@ -73,7 +73,6 @@ impl Lyapunov {
     /// Fails with [`Error::Unstable`] on the first diagonal block of `T`
     /// whose least stable eigenvalue is not strictly stable.
     fn require_stable(&self) -> Result<()> {
-        let scale = self.a.amax();
         for &(j, size) in &self.blocks {
             let t = &self.t;
             let pole = if size == 1 {
@@ -84,7 +83,7 @@ impl Lyapunov {
                     [t[(j, j)], t[(j, j + 1)], t[(j + 1, j)], t[(j + 1, j + 1)]],
                 )
             };
-            require_stable_pole(self.kind, pole, scale)?;
+            require_stable_pole(self.kind, pole)?;
         }
         Ok(())
     }
@@ -145,18 +144,12 @@ impl Lyapunov {
                 rhs[a + size * b] = -gg[(a, b)];
             }
         }
-        let op = |p: usize, q: usize| {
-            operator(
-                self.kind,
-                size,
-                (p, q),
-                |a, a2| t22[(a, a2)],
-                |b, b2| t22[(b, b2)],
-            )
-        };
-        let y = small_solve(size * size, op, rhs, self.tiny).ok_or(Error::Singular {
-            what: "Lyapunov operator of a diagonal block of the Schur form",
-        })?;
+        let block = |a: usize, a2: usize| t22[(a, a2)];
+        let y = small_sylvester(self.kind, (size, block), (size, block), rhs).ok_or(
+            Error::Singular {
+                what: "Lyapunov operator of a diagonal block of the Schur form",
+            },
+        )?;
         // U U' of [[p, q], [0, s]] is [[p^2 + q^2, q s], [q s, s^2]]
         let lost = || Error::Unsupported {
             reason: "the Lyapunov factor of a 2x2 block of the Schur form of A is \
@@ -199,16 +192,13 @@ impl Lyapunov {
         let kind = self.kind;
         for &(ri, bi) in self.blocks.iter().rev().filter(|(ri, _)| *ri < j) {
             let r = load(&rhs, ri, bi, bj);
-            let op = |p: usize, q: usize| {
-                operator(
-                    kind,
-                    bi,
-                    (p, q),
-                    |a, a2| t[(ri + a, ri + a2)],
-                    |b, b2| m[(b, b2)],
-                )
-            };
-            let block = small_solve(bi * bj, op, r, self.tiny).ok_or(Error::Singular {
+            let block = small_sylvester(
+                kind,
+                (bi, |a: usize, a2: usize| t[(ri + a, ri + a2)]),
+                (bj, |b: usize, b2: usize| m[(b, b2)]),
+                r,
+            )
+            .ok_or(Error::Singular {
                 what: "Sylvester operator of Hammarling's recursion",
             })?;
             store(&mut x, ri, 0, bi, bj, &block);

@@ -35,7 +35,7 @@ pub use factor::{dlyap_factor, lyap_factor};
 
 use nalgebra::{Complex, DMatrix};
 
-use super::{balance_matrix, real_schur, symmetrize};
+use super::{balance_matrix, power_of_two_near, real_schur, symmetrize};
 use crate::{Error, Result, check};
 
 /// Which Lyapunov equation.
@@ -49,9 +49,13 @@ pub(crate) enum Kind {
 
 /// Fails with [`Error::Unstable`] unless `pole` is strictly stable for
 /// `kind` to a relative margin of `1000 eps`: modulus below `1 - 1000 eps`
-/// (discrete), real part below `-1000 eps max(scale, |pole|)` (continuous,
-/// `scale` the largest entry of `A`).
-pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>, scale: f64) -> Result<()> {
+/// (discrete), real part below `-1000 eps |pole|` (continuous).
+///
+/// The continuous margin is relative to the pole's own modulus, not to the
+/// size of `A`: a stiff system keeps its slow poles (`-1e-3` beside
+/// `-1e10`), while a pole at `0` or on the imaginary axis is refused
+/// however small its neighbours are.
+pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>) -> Result<()> {
     let margin = 1e3 * f64::EPSILON;
     match kind {
         Kind::Discrete if pole.norm().is_nan() || pole.norm() >= 1.0 - margin => {
@@ -60,7 +64,7 @@ pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>, scale: f64) ->
                 region: "inside the unit circle",
             })
         }
-        Kind::Continuous if pole.re.is_nan() || pole.re >= -margin * scale.max(pole.norm()) => {
+        Kind::Continuous if pole.re.is_nan() || pole.re >= -margin * pole.norm() => {
             Err(Error::Unstable {
                 pole,
                 region: "in the open left half-plane",
@@ -80,9 +84,6 @@ pub(crate) struct Lyapunov {
     t: DMatrix<f64>,
     /// `(start, size)` of each diagonal block of `T`.
     blocks: Vec<(usize, usize)>,
-    /// Smallest admissible pivot of the small systems, as LAPACK's `dtrsyl`:
-    /// `eps` times the largest entry of `T` (or of `T` squared, discrete).
-    tiny: f64,
 }
 
 impl Lyapunov {
@@ -116,14 +117,8 @@ impl Lyapunov {
             blocks.push((i, size));
             i += size;
         }
-        let size = t.amax();
-        let size = match kind {
-            Kind::Continuous => size,
-            Kind::Discrete => size.max(size * size).max(1.0),
-        };
         Ok(Self {
             kind,
-            tiny: (f64::EPSILON * size).max(f64::MIN_POSITIVE),
             a: a.clone(),
             s,
             u,
@@ -198,18 +193,11 @@ impl Lyapunov {
             for &(ri, bi) in self.blocks.iter().rev() {
                 let r = load(&rhs, ri, bi, bj);
                 // vec(T_ii Y + Y T_jj') = (I kron T_ii + T_jj kron I) vec(Y)
-                let op = |p: usize, q: usize| {
-                    operator(
-                        Kind::Continuous,
-                        bi,
-                        (p, q),
-                        |a, a2| t[(ri + a, ri + a2)],
-                        |b, b2| t[(cj + b, cj + b2)],
-                    )
-                };
-                let block = small_solve(bi * bj, op, r, self.tiny).ok_or(Error::Singular {
-                    what: "Lyapunov operator (eigenvalues of A with lambda_i + lambda_j = 0)",
-                })?;
+                let block = self
+                    .block_solve((ri, bi), (cj, bj), r)
+                    .ok_or(Error::Singular {
+                        what: "Lyapunov operator (eigenvalues of A with lambda_i + lambda_j = 0)",
+                    })?;
                 store(&mut y, ri, cj, bi, bj, &block);
                 eliminate_above(t, &mut rhs, ri, bi, bj, &block, -1.0);
             }
@@ -246,18 +234,11 @@ impl Lyapunov {
                     }
                 }
                 // vec(T_ii Y T_jj' - Y) = (T_jj kron T_ii - I) vec(Y)
-                let op = |p: usize, q: usize| {
-                    operator(
-                        Kind::Discrete,
-                        bi,
-                        (p, q),
-                        |a, a2| t[(ri + a, ri + a2)],
-                        |b, b2| t[(cj + b, cj + b2)],
-                    )
-                };
-                let block = small_solve(bi * bj, op, r, self.tiny).ok_or(Error::Singular {
-                    what: "Stein operator (eigenvalues of A with lambda_i lambda_j = 1)",
-                })?;
+                let block = self
+                    .block_solve((ri, bi), (cj, bj), r)
+                    .ok_or(Error::Singular {
+                        what: "Stein operator (eigenvalues of A with lambda_i lambda_j = 1)",
+                    })?;
                 store(&mut y, ri, cj, bi, bj, &block);
                 eliminate_above(t, &mut partial, ri, bi, bj, &block, 1.0);
             }
@@ -266,6 +247,81 @@ impl Lyapunov {
         }
         Ok(y)
     }
+
+    /// The block `Y_ij` (`bi x bj`, column-major) of `T_ii Y + Y T_jj' = R`
+    /// (continuous) or `T_ii Y T_jj' - Y = R` (discrete) for the block `r` of
+    /// the right-hand side; `None` when the operator is singular to the
+    /// precision of the two blocks (see [`small_sylvester`]).
+    fn block_solve(
+        &self,
+        (ri, bi): (usize, usize),
+        (cj, bj): (usize, usize),
+        r: [f64; 4],
+    ) -> Option<[f64; 4]> {
+        let t = &self.t;
+        small_sylvester(
+            self.kind,
+            (bi, |a, a2| t[(ri + a, ri + a2)]),
+            (bj, |b, b2| t[(cj + b, cj + b2)]),
+            r,
+        )
+    }
+}
+
+/// `D = diag(1, delta)`, `delta` a power of two, with `D^-1 M D` of equal
+/// off-diagonal moduli (`[a  b delta; c / delta  d]`), as `[1, delta]`; `[1, 1]`
+/// for a 1x1 block or a zero off-diagonal.
+fn normalizing(order: usize, m: &impl Fn(usize, usize) -> f64) -> [f64; 2] {
+    if order < 2 {
+        return [1.0, 1.0];
+    }
+    let (b, c) = (m(0, 1).abs(), m(1, 0).abs());
+    if b > 0.0 && c > 0.0 && (c / b).is_finite() {
+        [1.0, power_of_two_near((c / b).sqrt())]
+    } else {
+        [1.0, 1.0]
+    }
+}
+
+/// The `bi x bj` solution `Y` (column-major) of `L Y + Y R' = r`
+/// (continuous) or `L Y R' - Y = r` (discrete) for blocks `L` (`bi x bi`)
+/// and `R` (`bj x bj`), `bi, bj <= 2`, given by their entries; `None` when
+/// the operator is singular to the precision of its blocks (a pivot not
+/// above [`pivot_floor`] of their largest entries).
+///
+/// It is solved for `Y~ = D_L^-1 Y D_R^-1` with both blocks in the
+/// normal-like form `D^-1 M D` of [`normalizing`] (exact powers of two): a
+/// 2x2 block of a graded problem, off-diagonal entries `2e3` and `5e-8`
+/// about eigenvalues of modulus `1e-2`, would otherwise pivot first on
+/// entries of its own size, leaving the pivots that carry its eigenvalues
+/// at the rounding level of those entries.
+pub(crate) fn small_sylvester(
+    kind: Kind,
+    (bi, l): (usize, impl Fn(usize, usize) -> f64),
+    (bj, r): (usize, impl Fn(usize, usize) -> f64),
+    rhs: [f64; 4],
+) -> Option<[f64; 4]> {
+    let (dl, dr) = (normalizing(bi, &l), normalizing(bj, &r));
+    let left = |a: usize, a2: usize| l(a, a2) * dl[a2] / dl[a];
+    let right = |b: usize, b2: usize| r(b, b2) * dr[b2] / dr[b];
+    let size = |order: usize, entry: &dyn Fn(usize, usize) -> f64| {
+        (0..order * order).fold(0.0_f64, |m, k| m.max(entry(k % order, k / order).abs()))
+    };
+    let tiny = pivot_floor(kind, size(bi, &left), size(bj, &right));
+    let mut scaled = [0.0; 4];
+    for b in 0..bj {
+        for a in 0..bi {
+            scaled[a + bi * b] = rhs[a + bi * b] / (dl[a] * dr[b]);
+        }
+    }
+    let op = |p: usize, q: usize| operator(kind, bi, (p, q), left, right);
+    let mut y = small_solve(bi * bj, op, scaled, tiny)?;
+    for b in 0..bj {
+        for a in 0..bi {
+            y[a + bi * b] *= dl[a] * dr[b];
+        }
+    }
+    Some(y)
 }
 
 /// Entry `(p, q)` of the matrix of `vec(L Y + Y R')` (continuous) or
@@ -293,6 +349,25 @@ pub(crate) fn operator(
         }
         Kind::Discrete => right(b, b2) * left(a, a2) - if p == q { 1.0 } else { 0.0 },
     }
+}
+
+/// Smallest admissible pivot of the small system coupling two diagonal
+/// blocks whose largest entries are `left` and `right` (the operator
+/// `I kron L + R kron I`, or `R kron L - I`): `eps (|L| + |R|)`
+/// (continuous), `eps max(1, |L| |R|)` (discrete).
+///
+/// The floor is the rounding level of that operator's own entries, so that
+/// `lambda_i + lambda_j` (`lambda_i lambda_j - 1`) is judged against the
+/// sizes of `lambda_i` and `lambda_j`, not against the fastest mode of `A`:
+/// a slow pair beside a pole at `-1e10` is regular, two eigenvalues summing
+/// to zero to their own working precision are singular. (LAPACK's `dtrsyl`
+/// uses `eps max |T|` for all blocks, which refuses graded problems.)
+pub(crate) fn pivot_floor(kind: Kind, left: f64, right: f64) -> f64 {
+    let size = match kind {
+        Kind::Continuous => left + right,
+        Kind::Discrete => (left * right).max(1.0),
+    };
+    (f64::EPSILON * size).max(f64::MIN_POSITIVE)
 }
 
 /// `target[0..ri, :] += sign * T[0..ri, ri..ri+bi] * block` (block column-major
@@ -342,7 +417,7 @@ fn store(y: &mut DMatrix<f64>, ri: usize, cj: usize, bi: usize, bj: usize, block
 
 /// Solves the `k x k` system (`k <= 4` unknowns, `op(p, q)` its entries) for
 /// `rhs` by Gaussian elimination with complete pivoting; `None` when a pivot
-/// falls below `tiny`.
+/// is not above `tiny` (see [`pivot_floor`]).
 fn small_solve(
     k: usize,
     op: impl Fn(usize, usize) -> f64,
@@ -365,7 +440,7 @@ fn small_solve(
                 }
             }
         }
-        if best.is_nan() || best < tiny {
+        if best.is_nan() || best <= tiny {
             return None;
         }
         m.swap(p, bi);
@@ -420,8 +495,10 @@ fn checked(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<()> {
 /// [`Error::Shape`] unless `A` is square and `Q` of the same order,
 /// [`Error::NonFinite`], [`Error::NotSymmetric`] for `Q`,
 /// [`Error::Singular`] when two eigenvalues of `A` sum to zero to working
-/// precision (no unique solution), [`Error::NoConvergence`] if the Schur
-/// iteration fails.
+/// precision relative to their own size (`|lambda_i + lambda_j|` at the
+/// rounding level of `|lambda_i| + |lambda_j|`, not of the largest entry of
+/// `A`: a slow pair beside a fast pole is solved; no unique solution
+/// otherwise), [`Error::NoConvergence`] if the Schur iteration fails.
 ///
 /// # Examples
 ///
@@ -456,7 +533,7 @@ pub fn lyap(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// # Errors
 ///
 /// As [`lyap`]; [`Error::Singular`] when two eigenvalues of `A` have product
-/// one to working precision.
+/// one to working precision (relative to `max(1, |lambda_i lambda_j|)`).
 ///
 /// # Examples
 ///
