@@ -49,9 +49,13 @@ fn a_slow_and_a_fast_real_pole_have_their_closed_form_norms() -> Result<(), Erro
     let u = lyap_factor(&sys.a, &DMatrix::identity(2, 2))?;
     let x = &u * u.transpose();
     assert!((x[(0, 0)] / 500.0 - 1.0).abs() < 1e-15 && (x[(1, 1)] / 5e-11 - 1.0).abs() < 1e-15);
+    let (peak, omega) = sys.hinf_norm()?;
+    assert!((peak / 1000.0 - 1.0).abs() < 1e-15, "{peak}");
+    assert!(omega.abs() < 1e-300);
     // the same spread over 18 decades
     let sys = diagonal(&[-1e-8, -1e10]);
     assert!((sys.h2_norm()? / (0.5e8_f64 + 0.5e-10).sqrt() - 1.0).abs() < 4e-16);
+    assert!((sys.hinf_norm()?.0 / 1e8 - 1.0).abs() < 1e-15);
     Ok(())
 }
 
@@ -159,9 +163,6 @@ fn stiff_mounts_match_sixty_digit_references() -> Result<(), Error> {
         for (how, sys) in &systems {
             let h2 = sys.h2_norm()?;
             let y = sys.covariance(&DMatrix::identity(1.max(sys.n_inputs()), sys.n_inputs()))?;
-            if index == 2 {
-                continue;
-            }
             let (peak, omega) = sys.hinf_norm()?;
             let h2_err = (h2 / h2_want - 1.0).abs();
             let y_err = graded_error(&y, &y_want);
@@ -213,4 +214,140 @@ fn stiff_mounts_match_sixty_digit_references() -> Result<(), Error> {
         assert!(pf_err < tol, "{name}: factor error {pf_err:e}");
     }
     Ok(())
+}
+
+/// `1 / (s - p)` for a real pole `p` at `s = j omega`.
+fn first_order(p: f64, omega: f64) -> Complex<f64> {
+    Complex::new(1.0, 0.0) / Complex::new(-p, omega)
+}
+
+#[test]
+fn widely_spread_poles_have_a_response_at_zero() -> Result<(), Error> {
+    // A has condition number 1e16, G(0) = diag(1e8, 1e-8)
+    let poles = [-1e-8, -1e8];
+    let sys = diagonal(&poles);
+    let omega = [0.0, 1e-8, 1.0, 1e8, 1e12];
+    let fr = sys.frequency_response(&omega)?;
+    for (k, &w) in omega.iter().enumerate() {
+        for (i, &p) in poles.iter().enumerate() {
+            let want = first_order(p, w);
+            let got = fr.at(k)[(i, i)];
+            assert!(
+                (got - want).norm() <= 4e-16 * want.norm(),
+                "{w}: {got} vs {want}"
+            );
+        }
+    }
+    let g = sys.dc_gain()?;
+    assert!((g[(0, 0)] / 1e8 - 1.0).abs() < 4e-16 && (g[(1, 1)] / 1e-8 - 1.0).abs() < 4e-16);
+    assert!(g[(0, 1)].abs() < 1e-300 && g[(1, 0)].abs() < 1e-300);
+
+    // 100 poles from -1e-6 to -1e8, by rows (B = C = I) and by columns (one
+    // input to every state, p > m)
+    let poles: Vec<f64> = (0..100)
+        .map(|i| -(10f64.powf(-6.0 + 14.0 * f64::from(i) / 99.0)))
+        .collect();
+    let sys = diagonal(&poles);
+    let columns = StateSpace::new(
+        sys.a.clone(),
+        DMatrix::from_element(100, 1, 1.0),
+        DMatrix::identity(100, 100),
+        DMatrix::zeros(100, 1),
+    )?;
+    let omega = [0.0, 1e-6, 1.0, 1e3, 1e8];
+    let rows = sys.frequency_response(&omega)?;
+    let cols = columns.frequency_response(&omega)?;
+    let mut worst = 0.0_f64;
+    for (k, &w) in omega.iter().enumerate() {
+        for (i, &p) in poles.iter().enumerate() {
+            let want = first_order(p, w);
+            for got in [rows.at(k)[(i, i)], cols.at(k)[(i, 0)]] {
+                worst = worst.max((got - want).norm() / want.norm());
+            }
+        }
+    }
+    assert!(worst < 1e-15, "100 poles: relative error {worst:e}");
+    let g = sys.dc_gain()?;
+    for (i, &p) in poles.iter().enumerate() {
+        assert!((g[(i, i)] * -p - 1.0).abs() < 4e-16, "{i}: {}", g[(i, i)]);
+    }
+    // the H-infinity norm of the first system peaks at 0
+    let (peak, omega) = diagonal(&[-1e-8, -1e8]).hinf_norm()?;
+    assert!(
+        (peak / 1e8 - 1.0).abs() < 1e-15 && omega.abs() < 1e-300,
+        "{peak} at {omega}"
+    );
+    Ok(())
+}
+
+#[test]
+fn a_sweep_through_an_undamped_mode_names_only_that_frequency() {
+    // x'' + 4 x = u: a pole at 2 rad/s; 0 and 1e-8 stay regular beside a
+    // pole at -1e10
+    #[rustfmt::skip]
+    let a = DMatrix::from_row_slice(3, 3, &[
+        0.0, 1.0, 0.0,
+        -4.0, 0.0, 0.0,
+        0.0, 0.0, -1e10,
+    ]);
+    let sys = StateSpace::new(
+        a,
+        DMatrix::from_column_slice(3, 1, &[0.0, 1.0, 1.0]),
+        DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 1.0]),
+        DMatrix::zeros(1, 1),
+    )
+    .expect("valid");
+    let omega = [0.0, 1.0, 2.0, 3.0];
+    let err = sys.frequency_response(&omega).unwrap_err();
+    let Error::InvalidArgument {
+        name: "omega",
+        reason,
+    } = &err
+    else {
+        panic!("{err}");
+    };
+    assert!(
+        reason.starts_with("omega[2] = 2 rad/s: sI - A is singular"),
+        "{reason}"
+    );
+    assert!(
+        reason.contains("the other 3 of 4 frequencies are regular"),
+        "{reason}"
+    );
+    assert!(
+        !reason.contains("omega[0]") && !reason.contains("omega[3]"),
+        "{reason}"
+    );
+    // the rest of the sweep, without it
+    let fr = sys.frequency_response(&[0.0, 1.0, 3.0]).expect("regular");
+    for (k, w) in [0.0_f64, 1.0, 3.0].into_iter().enumerate() {
+        let want = 1.0 / (4.0 - w * w) + first_order(-1e10, w);
+        let got = fr.at(k)[(0, 0)];
+        assert!(
+            (got - want).norm() < 1e-15 * want.norm(),
+            "{w}: {got} vs {want}"
+        );
+    }
+    // two singular frequencies are both named; the second-order path alike
+    let err = sys
+        .frequency_response(&[2.0, 1.0, 2.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("omega[0] = 2 rad/s, omega[2] = 2 rad/s"),
+        "{err}"
+    );
+    let one = |v| DMatrix::from_element(1, 1, v);
+    let mut out = OutputMap::zeros(1, 1, 0, 1);
+    out.q[(0, 0)] = 1.0;
+    let model = SecondOrderSystem::new(one(1.0), one(0.0), one(4.0))
+        .and_then(|s| s.with_force_inputs(["u"], one(1.0)))
+        .and_then(|s| s.with_outputs(["x"], out))
+        .expect("valid");
+    let err = model.frequency_response(&omega).unwrap_err().to_string();
+    assert!(
+        err.contains("omega[2] = 2 rad/s: K - w^2 M + j w C is singular"),
+        "{err}"
+    );
+    assert!(err.contains("the other 3 of 4"), "{err}");
 }

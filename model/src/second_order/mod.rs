@@ -357,8 +357,10 @@ pub trait SecondOrderModel {
     ///
     /// As [`SecondOrderModel::physical`] for the model checks;
     /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) (`"omega"`)
-    /// for a negative or non-finite frequency, or one at which `Z` is
-    /// singular to working precision (an undamped mode at that frequency).
+    /// for a negative or non-finite frequency, or when `Z` is singular to
+    /// working precision at some frequencies (an undamped mode there): every
+    /// frequency is evaluated first, and the one error names each singular
+    /// frequency (index and value), so that they can be dropped from the list.
     ///
     /// # Examples
     ///

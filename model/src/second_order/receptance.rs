@@ -24,7 +24,7 @@ use nalgebra::{Complex, DMatrix};
 
 use super::checked::CheckedModel;
 use crate::linalg::complex_lu::ComplexLu;
-use crate::state_space::frequency_response::{FrequencyResponse, check_frequencies, pole_at};
+use crate::state_space::frequency_response::{FrequencyResponse, check_frequencies, responses_at};
 use crate::state_space::names::position;
 use crate::{Error, Result, SecondOrderModel};
 
@@ -43,11 +43,7 @@ pub(crate) fn frequency_response<S: SecondOrderModel + ?Sized>(
             reason: format!("omega[{k}] = {}: omega^2 M overflows", omega[k]),
         });
     }
-    let values = omega
-        .iter()
-        .enumerate()
-        .map(|(k, &w)| response_at(&checked, w).ok_or_else(|| pole_at(k, w, "K - w^2 M + j w C")))
-        .collect::<Result<Vec<_>>>()?;
+    let values = responses_at(omega, "K - w^2 M + j w C", |w| response_at(&checked, w))?;
     let inputs = checked
         .w_names
         .iter()

@@ -197,14 +197,40 @@ pub(crate) fn check_frequencies(omega: &[f64]) -> Result<()> {
     }
 }
 
-/// The error for a frequency at which the system has a pole.
-pub(crate) fn pole_at(k: usize, omega: f64, what: &str) -> Error {
-    Error::InvalidArgument {
+/// The responses `at(omega[k])` at every frequency, or the error naming
+/// every frequency at which `what` is singular (`at` returned `None`: the
+/// system has a pole there, to working precision), all of them evaluated
+/// first, so that one error lists every frequency to drop.
+pub(crate) fn responses_at(
+    omega: &[f64],
+    what: &str,
+    mut at: impl FnMut(f64) -> Option<DMatrix<Complex<f64>>>,
+) -> Result<Vec<DMatrix<Complex<f64>>>> {
+    let mut values = Vec::with_capacity(omega.len());
+    let mut singular = Vec::new();
+    for (k, &w) in omega.iter().enumerate() {
+        match at(w) {
+            Some(g) => values.push(g),
+            None => singular.push(k),
+        }
+    }
+    if singular.is_empty() {
+        return Ok(values);
+    }
+    let listed: Vec<String> = singular
+        .iter()
+        .map(|&k| format!("omega[{k}] = {} rad/s", omega[k]))
+        .collect();
+    Err(Error::InvalidArgument {
         name: "omega",
         reason: format!(
-            "omega[{k}] = {omega} rad/s: {what} is singular to working precision (a pole on the axis)"
+            "{}: {what} is singular to working precision (a pole on the axis); \
+             the other {} of {} frequencies are regular",
+            listed.join(", "),
+            omega.len() - singular.len(),
+            omega.len()
         ),
-    }
+    })
 }
 
 impl StateSpace {
@@ -226,12 +252,30 @@ impl StateSpace {
     /// one pass over `H`, the triangular factor never stored). Outputs and
     /// inputs carry the system's names.
     ///
+    /// A pivot of the elimination is judged against the size of the terms of
+    /// its own row of `sI - H` (as they grow in the elimination), not against
+    /// `||A||`: at `omega = 0` a system with poles at `-1e-8` and `-1e8` has the
+    /// regular `G(0) = C A^-1 B`, and a Bode sweep may start there. The result
+    /// never holds an infinity or a NaN.
+    ///
+    /// Far above the modes the relative accuracy is that of `sI - A`
+    /// perturbed at `eps |s|`: a transfer that falls off faster than the
+    /// elimination's terms loses about `eps (omega / omega_n)^2` (the force on
+    /// the second of two masses to the displacement of the first, `1 /
+    /// omega^4`: `1e-10` at `1e4 omega_n`, `1.5e-8` at `1e6 omega_n`). The
+    /// second-order path (`frequency_response` of a
+    /// [`SecondOrderModel`](crate::SecondOrderModel)) solves `K - w^2 M + j w C`
+    /// itself and keeps its digits there.
+    ///
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] (`"omega"`) for a negative or non-finite
-    /// frequency, or one at which `sI - A` is singular to working precision (a
-    /// pole on the imaginary axis, or on the unit circle); the shape and
-    /// finiteness errors of [`StateSpace::new`] for an invalid system.
+    /// frequency, or when `sI - A` is singular to working precision at some
+    /// frequencies (`s` at a pole on the imaginary axis, or on the unit
+    /// circle): every frequency is evaluated first, and the one error names
+    /// each singular frequency (index and value) and only those, so that they
+    /// can be dropped and the rest of the sweep kept; the shape and finiteness
+    /// errors of [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
     ///
@@ -260,18 +304,13 @@ impl StateSpace {
         check_frequencies(omega)?;
         let form = HessenbergForm::new(self);
         let mut work = form.workspace();
-        let values = omega
-            .iter()
-            .enumerate()
-            .map(|(k, &w)| {
-                let s = match self.ts {
-                    Some(ts) => Complex::from_polar(1.0, w * ts),
-                    None => Complex::new(0.0, w),
-                };
-                form.transfer(s, &mut work)
-                    .ok_or_else(|| pole_at(k, w, "sI - A"))
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let values = responses_at(omega, "sI - A", |w| {
+            let s = match self.ts {
+                Some(ts) => Complex::from_polar(1.0, w * ts),
+                None => Complex::new(0.0, w),
+            };
+            form.transfer(s, &mut work)
+        })?;
         Ok(FrequencyResponse::new(
             omega.to_vec(),
             values,
@@ -292,8 +331,9 @@ pub(crate) struct HessenbergForm {
     c: DMatrix<f64>,
     d: DMatrix<f64>,
     scale: f64,
-    /// `||H||_inf` (largest absolute row sum).
-    h_norm: f64,
+    /// `sum_j |H_ij|` of each row: with `|s|` the size of the terms of row
+    /// `i` of `sI - H`, against which its pivot is judged.
+    row_sums: Vec<f64>,
 }
 
 /// Scratch space of one solve, reused across frequencies. Real and
@@ -309,6 +349,9 @@ pub(crate) struct Workspace {
     /// Right-hand side rows, then the solution (row-major `n x m`).
     x_re: Vec<f64>,
     x_im: Vec<f64>,
+    /// The size of the terms of each row of `U` (the column solve), and of
+    /// the row being eliminated (the last entry, both solves).
+    u_scale: Vec<f64>,
     /// The right-hand side of the row being eliminated.
     r_re: Vec<f64>,
     r_im: Vec<f64>,
@@ -337,6 +380,7 @@ impl Workspace {
             a_im: vec![0.0; n],
             x_re: vec![0.0; x],
             x_im: vec![0.0; x],
+            u_scale: vec![0.0; n + 1],
             r_re: vec![0.0; m],
             r_im: vec![0.0; m],
             acc_re: vec![0.0; acc],
@@ -373,17 +417,17 @@ impl HessenbergForm {
                 row_major[i * n + j] = h[(i, j)];
             }
         }
-        let h_norm = (0..n)
+        let row_sums = (0..n)
             .map(|i| {
                 row_major[i * n..(i + 1) * n]
                     .iter()
                     .map(|v| v.abs())
                     .sum::<f64>()
             })
-            .fold(0.0, f64::max);
+            .collect();
         Self {
             n,
-            h_norm,
+            row_sums,
             h: row_major,
             b,
             c,
@@ -474,7 +518,10 @@ impl HessenbergForm {
             return Some(());
         }
         let h = &self.h;
-        let tiny = n as f64 * f64::EPSILON * (self.h_norm + s.re.abs() + s.im.abs());
+        let (floor, size_s) = (n as f64 * f64::EPSILON, s.re.abs() + s.im.abs());
+        let row = |i: usize| self.row_sums[i] + size_s;
+        // the size of the terms of the row being eliminated
+        let mut scale = row(0);
         self.start_elimination(s, w);
         w.acc_re.fill(0.0);
         w.acc_im.fill(0.0);
@@ -489,7 +536,7 @@ impl HessenbergForm {
             if let Some(next) = next.filter(|_| sub.abs() > ak_re.abs() + ak_im.abs()) {
                 // the next row of sI - H is row k of U: -H[k + 1, j], plus s
                 // at j = k + 1; its right-hand side is B~[k + 1, :]
-                if sub.abs() <= tiny || sub.is_nan() {
+                if sub.abs() <= floor * row(k + 1) || sub.is_nan() {
                     return None;
                 }
                 for i in 0..p {
@@ -514,6 +561,7 @@ impl HessenbergForm {
                 }
                 // the row being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
+                scale = scale.max((l_re.abs() + l_im.abs()) * row(k + 1));
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -533,7 +581,7 @@ impl HessenbergForm {
                 // the row being eliminated is row k of U, its right-hand side
                 // is r; the next row, less l = sub / a_k of it, is eliminated next
                 let size = ak_re.abs() + ak_im.abs();
-                if size <= tiny || size.is_nan() {
+                if size <= floor * scale || size.is_nan() {
                     return None;
                 }
                 for i in 0..p {
@@ -558,6 +606,7 @@ impl HessenbergForm {
                 }
                 let Some(next) = next else { break };
                 let (l_re, l_im) = divide(sub, 0.0, ak_re, ak_im);
+                scale = row(k + 1).max((l_re.abs() + l_im.abs()) * scale);
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -591,6 +640,10 @@ impl HessenbergForm {
         }
         let h = &self.h;
         let w = work;
+        let size_s = s.re.abs() + s.im.abs();
+        let row_size = |i: usize| self.row_sums[i] + size_s;
+        // the size of the terms of the row being eliminated
+        let mut scale = row_size(0);
         self.start_elimination(s, w);
         for k in 0..n - 1 {
             // row k + 1 of sI - H: real, but for s on its diagonal; its entry
@@ -603,6 +656,8 @@ impl HessenbergForm {
                 // pivot on the next row: it becomes row k of U, and the row
                 // being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
+                w.u_scale[k] = row_size(k + 1);
+                scale = scale.max((l_re.abs() + l_im.abs()) * row_size(k + 1));
                 for (u, &v) in w.u_re[row + k..row + n].iter_mut().zip(&next[k..]) {
                     *u = -v;
                 }
@@ -630,6 +685,8 @@ impl HessenbergForm {
                 } else {
                     (0.0, 0.0) // both zero: singular, reported below
                 };
+                w.u_scale[k] = scale;
+                scale = row_size(k + 1).max((l_re.abs() + l_im.abs()) * scale);
                 w.u_re[row + k..row + n].copy_from_slice(&w.a_re[k..n]);
                 w.u_im[row + k..row + n].copy_from_slice(&w.a_im[k..n]);
                 let (u_re, u_im) = (&w.u_re[row..row + n], &w.u_im[row..row + n]);
@@ -650,18 +707,20 @@ impl HessenbergForm {
             }
         }
         let last = (n - 1) * n;
+        w.u_scale[n - 1] = scale;
         w.u_re[last + n - 1] = w.a_re[n - 1];
         w.u_im[last + n - 1] = w.a_im[n - 1];
         for r in 0..m {
             w.x_re[(n - 1) * m + r] = w.r_re[r];
             w.x_im[(n - 1) * m + r] = w.r_im[r];
         }
-        // A pivot below n eps ||sI - H|| means singular to working precision.
-        let tiny = n as f64 * f64::EPSILON * (self.h_norm + s.re.abs() + s.im.abs());
+        // A pivot not above n eps times the size of its row's terms means
+        // singular to working precision.
+        let floor = n as f64 * f64::EPSILON;
         for i in (0..n).rev() {
             let (p_re, p_im) = (w.u_re[i * n + i], w.u_im[i * n + i]);
             let size = p_re.abs() + p_im.abs();
-            if size.is_nan() || size <= tiny {
+            if size.is_nan() || size <= floor * w.u_scale[i] {
                 return None;
             }
             let (u_re, u_im) = (

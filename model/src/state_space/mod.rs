@@ -26,6 +26,7 @@ use nalgebra::{Complex, DMatrix};
 use crate::linalg::{Order, eigenvalues, solve};
 use crate::second_order::owned_names;
 use crate::{Result, check};
+use frequency_response::HessenbergForm;
 
 /// A linear time-invariant system `(A, B, C, D)`, continuous (`ts == None`)
 /// or discrete with sampling time `ts`:
@@ -526,12 +527,18 @@ impl StateSpace {
     /// `D + C (I - A)^-1 B` for a discrete one (the transfer matrix at
     /// `s = 0`, respectively `z = 1`).
     ///
+    /// Evaluated as [`StateSpace::frequency_response`] at `omega = 0`, with
+    /// the same test of singularity: each pivot against the size of its own
+    /// row, so that widely spread poles (`-1e-8` beside `-1e8`, whose `A` has
+    /// a condition number of `1e16`) give their gain, to the accuracy of the
+    /// balanced Hessenberg form.
+    ///
     /// # Errors
     ///
     /// [`Error::Singular`](crate::Error::Singular) with `what: "A"` (continuous) or `what: "I - A"`
     /// (discrete) when there is a pole at `s = 0` / `z = 1` to working
-    /// precision (reciprocal condition number below `n * eps`), and the shape
-    /// and finiteness errors of [`StateSpace::new`] for an invalid system;
+    /// precision, and the shape and finiteness errors of [`StateSpace::new`]
+    /// for an invalid system;
     /// [`Error::Unsupported`](crate::Error::Unsupported) when the gain
     /// overflows `f64`.
     ///
@@ -550,6 +557,16 @@ impl StateSpace {
     ///     DMatrix::zeros(1, 1),
     /// )?;
     /// assert!((sys.dc_gain()?[(0, 0)] - 1.0 / k).abs() < 1e-16);
+    ///
+    /// // poles at -1e-8 and -1e8: G(0) = diag(1e8, 1e-8)
+    /// let stiff = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[-1e-8, 0.0, 0.0, -1e8]),
+    ///     DMatrix::identity(2, 2),
+    ///     DMatrix::identity(2, 2),
+    ///     DMatrix::zeros(2, 2),
+    /// )?;
+    /// let g = stiff.dc_gain()?;
+    /// assert!((g[(0, 0)] / 1e8 - 1.0).abs() < 1e-15 && (g[(1, 1)] / 1e-8 - 1.0).abs() < 1e-15);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
@@ -560,8 +577,13 @@ impl StateSpace {
             let x = solve("I - A", &i_minus_a, &self.b)?;
             &self.d + &self.c * x
         } else {
-            let x = solve("A", &self.a, &self.b)?;
-            &self.d - &self.c * x
+            let form = HessenbergForm::new(self);
+            match form.transfer(Complex::new(0.0, 0.0), &mut form.workspace()) {
+                // s = 0 is real: the elimination never forms an imaginary part
+                Some(g) => g.map(|z| z.re),
+                // singular, or a gain that overflows: the dense solve says which
+                None => &self.d - &self.c * solve("A", &self.a, &self.b)?,
+            }
         };
         check::overflow("the DC gain", gain)
     }
