@@ -351,3 +351,49 @@ fn a_sweep_through_an_undamped_mode_names_only_that_frequency() {
     );
     assert!(err.contains("the other 3 of 4"), "{err}");
 }
+
+#[test]
+fn a_fast_sampled_mode_keeps_its_digits() -> Result<(), Error> {
+    // a 1 Hz mode sampled at 1 GHz: A = I + O(1e-9), z = 1 + O(1e-9)
+    let fx = fixture("stiff_norms.json");
+    for case in fx["discrete"].as_array().expect("cases") {
+        let name = case["name"].as_str().expect("name");
+        let ts = case["ts"].as_f64().expect("ts");
+        let (a, b, c) = (matrix(&case["a"]), matrix(&case["b"]), matrix(&case["c"]));
+        let sys = StateSpace::new_discrete(a, b, c, DMatrix::zeros(1, 1), ts)?;
+        let omega: Vec<f64> = case["omega"]
+            .as_array()
+            .expect("omega")
+            .iter()
+            .map(|w| w.as_f64().expect("omega"))
+            .collect();
+        let want = common::complex_list(&case["g"]);
+        let fr = sys.frequency_response(&omega)?;
+        let mut worst = 0.0_f64;
+        for (k, want) in want.iter().enumerate() {
+            worst = worst.max((fr.at(k)[(0, 0)] - want).norm() / want.norm());
+        }
+        let numpy = case["numpy_rel_err"]
+            .as_array()
+            .expect("errors")
+            .iter()
+            .map(|e| e.as_f64().expect("error"))
+            .fold(0.0, f64::max);
+        eprintln!("{name}: relative error {worst:.1e} (numpy with z = exp(j w ts): {numpy:.1e})");
+        assert!(worst < 1e-12, "{name}: relative error {worst:e}");
+        // the static gain is G(z = 1), the first frequency
+        let g = sys.dc_gain()?;
+        let err = (g[(0, 0)] - want[0].re).abs() / want[0].norm();
+        assert!(
+            err < 1e-12,
+            "{name}: dc gain {} vs {}, {err:e}",
+            g[(0, 0)],
+            want[0]
+        );
+        // and the H-infinity norm is reached near the mode
+        let (peak, _) = sys.hinf_norm()?;
+        let best = want.iter().map(|g| g.norm()).fold(0.0, f64::max);
+        assert!(peak >= best * (1.0 - 1e-12), "{name}: {peak} below {best}");
+    }
+    Ok(())
+}

@@ -252,6 +252,12 @@ impl StateSpace {
     /// one pass over `H`, the triangular factor never stored). Outputs and
     /// inputs carry the system's names.
     ///
+    /// A discrete system is evaluated as `((z - 1) I - (A - I))^-1`, with
+    /// `A - I` formed exactly before the reduction and `z - 1 = 2j sin(omega
+    /// ts / 2) exp(j omega ts / 2)`: at `ts = 1e-9` near a 1 Hz mode, `z =
+    /// exp(j omega ts)` alone would round away `-omega^2 ts^2 / 2` and lose
+    /// `2e-7` of the response.
+    ///
     /// A pivot of the elimination is judged against the size of the terms of
     /// its own row of `sI - H` (as they grow in the elimination), not against
     /// `||A||`: at `omega = 0` a system with poles at `-1e-8` and `-1e8` has the
@@ -306,7 +312,7 @@ impl StateSpace {
         let mut work = form.workspace();
         let values = responses_at(omega, "sI - A", |w| {
             let s = match self.ts {
-                Some(ts) => Complex::from_polar(1.0, w * ts),
+                Some(ts) => z_minus_one(w * ts),
                 None => Complex::new(0.0, w),
             };
             form.transfer(s, &mut work)
@@ -320,9 +326,23 @@ impl StateSpace {
     }
 }
 
+/// `exp(j theta) - 1 = 2j sin(theta / 2) exp(j theta / 2)
+/// = -2 sin^2(theta / 2) + j sin(theta)`, without the cancellation of
+/// `cos(theta) - 1` (which keeps no digit of `-theta^2 / 2` below
+/// `theta = 1e-8`).
+pub(crate) fn z_minus_one(theta: f64) -> Complex<f64> {
+    let half = (0.5 * theta).sin();
+    Complex::new(-2.0 * half * half, theta.sin())
+}
+
 /// A system with `A` in upper Hessenberg form, scaled by a power of two
 /// `scale` when its entries are far from one: `G(s) = C~ (s/scale I - H)^-1
 /// B~/scale + D`.
+///
+/// For a discrete system the form is that of `A - I` (formed exactly from
+/// `A`), and the variable is `z - 1`: `zI - A = (z - 1) I - (A - I)`, so that
+/// near `z = 1` (a fast sampling, `A = I + O(ts)`) neither `z` nor `A`
+/// rounds away the digits the difference carries.
 pub(crate) struct HessenbergForm {
     n: usize,
     /// `H` row-major, so that row operations run over contiguous memory.
@@ -395,14 +415,21 @@ impl HessenbergForm {
     /// Balances and reduces a checked system.
     pub(crate) fn new(sys: &StateSpace) -> Self {
         let n = sys.n_states();
-        let amax = sys.a.amax();
+        let shifted;
+        let a = if sys.is_discrete() {
+            shifted = &sys.a - DMatrix::<f64>::identity(n, n);
+            &shifted
+        } else {
+            &sys.a
+        };
+        let amax = a.amax();
         // scaled only far from one, so that ordinary systems keep every bit
         let scale = if (2f64.powi(-500)..=2f64.powi(500)).contains(&amax) {
             1.0
         } else {
             power_of_two_near(amax)
         };
-        let (mut a, mut b, mut c) = (&sys.a / scale, &sys.b / scale, sys.c.clone());
+        let (mut a, mut b, mut c) = (a / scale, &sys.b / scale, sys.c.clone());
         balance(&mut a, &mut b, &mut c);
         let (h, b, c) = if n == 0 {
             (a, b, c)
@@ -443,7 +470,8 @@ impl HessenbergForm {
     }
 
     /// `C~ (s/scale I - H)^-1 B~ + D`, or `None` when `sI - A` is singular to
-    /// working precision.
+    /// working precision; for a discrete system `s` is `z - 1` (see
+    /// [`z_minus_one`]).
     ///
     /// With no more outputs than inputs the rows of `C~ (sI - H)^-1` are
     /// found in the same pass as the elimination ([`solve_rows`](Self::solve_rows),

@@ -36,7 +36,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::frequency_response::{HessenbergForm, Workspace};
+use super::frequency_response::{HessenbergForm, Workspace, z_minus_one};
 use crate::linalg::{Order, balance, eigenvalues, solve};
 use crate::{Error, Result, StateSpace};
 
@@ -145,8 +145,9 @@ impl LevelSet {
     /// `sigma_max(G)` at the frequency `w` of the level-set system.
     fn gain(&self, w: f64, work: &mut Workspace) -> Result<f64> {
         let s = match self.ts {
-            Some(_) if w.is_infinite() => Complex::new(-1.0, 0.0),
-            Some(_) => Complex::from_polar(1.0, 2.0 * w.atan()),
+            // z - 1 at z = -1 and z = exp(j theta) (the form is of A - I)
+            Some(_) if w.is_infinite() => Complex::new(-2.0, 0.0),
+            Some(_) => z_minus_one(2.0 * w.atan()),
             None if w.is_infinite() => return Ok(sigma_max_real(&self.d)),
             None => Complex::new(0.0, w),
         };

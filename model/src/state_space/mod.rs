@@ -527,8 +527,9 @@ impl StateSpace {
     /// `D + C (I - A)^-1 B` for a discrete one (the transfer matrix at
     /// `s = 0`, respectively `z = 1`).
     ///
-    /// Evaluated as [`StateSpace::frequency_response`] at `omega = 0`, with
-    /// the same test of singularity: each pivot against the size of its own
+    /// Evaluated as [`StateSpace::frequency_response`] at `omega = 0` (for a
+    /// discrete system on `I - A`, formed exactly), with the same test of
+    /// singularity: each pivot against the size of its own
     /// row, so that widely spread poles (`-1e-8` beside `-1e8`, whose `A` has
     /// a condition number of `1e16`) give their gain, to the accuracy of the
     /// balanced Hessenberg form.
@@ -571,19 +572,18 @@ impl StateSpace {
     /// ```
     pub fn dc_gain(&self) -> Result<DMatrix<f64>> {
         self.checked()?;
-        let gain = if self.is_discrete() {
-            let n = self.n_states();
-            let i_minus_a = DMatrix::<f64>::identity(n, n) - &self.a;
-            let x = solve("I - A", &i_minus_a, &self.b)?;
-            &self.d + &self.c * x
-        } else {
-            let form = HessenbergForm::new(self);
-            match form.transfer(Complex::new(0.0, 0.0), &mut form.workspace()) {
-                // s = 0 is real: the elimination never forms an imaginary part
-                Some(g) => g.map(|z| z.re),
-                // singular, or a gain that overflows: the dense solve says which
-                None => &self.d - &self.c * solve("A", &self.a, &self.b)?,
+        // the transfer at s = 0, or at z - 1 = 0 (the discrete form is of
+        // A - I); s = 0 is real, the elimination never forms an imaginary part
+        let form = HessenbergForm::new(self);
+        let gain = match form.transfer(Complex::new(0.0, 0.0), &mut form.workspace()) {
+            Some(g) => g.map(|z| z.re),
+            // singular, or a gain that overflows: the dense solve says which
+            None if self.is_discrete() => {
+                let n = self.n_states();
+                let i_minus_a = DMatrix::<f64>::identity(n, n) - &self.a;
+                &self.d + &self.c * solve("I - A", &i_minus_a, &self.b)?
             }
+            None => &self.d - &self.c * solve("A", &self.a, &self.b)?,
         };
         check::overflow("the DC gain", gain)
     }
