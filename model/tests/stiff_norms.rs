@@ -397,3 +397,46 @@ fn a_fast_sampled_mode_keeps_its_digits() -> Result<(), Error> {
     }
     Ok(())
 }
+
+#[test]
+fn a_floating_body_on_a_stiff_part_is_unstable_in_every_realization() -> Result<(), Error> {
+    // no mount: the body floats, a pole at exactly 0 in exact arithmetic,
+    // which the QR iteration puts at -6.5e-9 (1e9 N/m) or +1.6e-8
+    // (4.9e9 N/m) beside the part's poles of modulus 3e4
+    for k_part in [1e9_f64, 3e9, 4.9e9, 7e9] {
+        let c_part = 0.04 * (k_part * 5.0).sqrt();
+        let m = DMatrix::from_row_slice(2, 2, &[18000.0, 0.0, 0.0, 5.0]);
+        let k = DMatrix::from_row_slice(2, 2, &[k_part, -k_part, -k_part, k_part]);
+        let c = DMatrix::from_row_slice(2, 2, &[36.0 + c_part, -c_part, -c_part, c_part]);
+        let mut out = OutputMap::zeros(1, 2, 0, 1);
+        out.q[(0, 0)] = 1.0; // the body's position sees the rigid mode
+        out.v[(0, 1)] = 1.0;
+        let sys = SecondOrderSystem::new(m, c, k)?
+            .with_force_inputs(["f"], DMatrix::from_column_slice(2, 1, &[1.0, 0.0]))?
+            .with_outputs(["y"], out)?
+            .physical()?;
+        let dual = StateSpace::new(
+            sys.a.transpose(),
+            sys.c.transpose(),
+            sys.b.transpose(),
+            sys.d.clone(),
+        )?;
+        for s in [sys, dual] {
+            assert!(
+                matches!(s.h2_norm(), Err(Error::Unstable { .. })),
+                "{k_part:e}: {:?}",
+                s.h2_norm()
+            );
+            assert!(matches!(
+                s.covariance(&DMatrix::identity(1, 1)),
+                Err(Error::Unstable { .. })
+            ));
+            assert!(matches!(s.hinf_norm(), Err(Error::Unstable { .. })));
+            assert!(matches!(
+                lyap_factor(&s.a, &s.b),
+                Err(Error::Unstable { .. })
+            ));
+        }
+    }
+    Ok(())
+}

@@ -4,6 +4,7 @@
 use nalgebra::{Complex, DMatrix, Hessenberg};
 
 use super::names::position;
+use crate::linalg::complex_lu::ComplexLu;
 use crate::linalg::{balance, power_of_two_near};
 use crate::{Error, Result, StateSpace};
 
@@ -324,6 +325,28 @@ impl StateSpace {
             self.input_names().to_vec(),
         ))
     }
+}
+
+/// Whether `A` (continuous) or `I - A` (discrete), square and finite, is
+/// singular to working precision: a pivot of its LU factors (partial
+/// pivoting, on the matrix as given: no orthogonal reduction to round an
+/// exact cancellation away) not above `1000 n eps` of its own row's terms,
+/// the test of the second-order frequency response. A pole at `s = 0`
+/// (`z = 1`) that the rounding of the eigenvalues may have moved off it.
+///
+/// A pole at `0` of a stiff `A` (a floating body on a 1e9 N/m part) comes
+/// out of the QR iteration at `-6.5e-9` or `+1.6e-8` beside poles of
+/// modulus `3e4`, either side of the axis by the sign of the rounding; the
+/// stability tests ask this one as well.
+pub(crate) fn singular_at_rest(a: &DMatrix<f64>, discrete: bool) -> bool {
+    let n = a.nrows();
+    let mut lu = ComplexLu::new(n);
+    let shift = if discrete { 1.0 } else { 0.0 };
+    lu.set_dynamic_stiffness(0.0, |i, j| {
+        let v = if i == j { a[(i, j)] - shift } else { a[(i, j)] };
+        (v, 0.0, 0.0)
+    });
+    !lu.factor()
 }
 
 /// `exp(j theta) - 1 = 2j sin(theta / 2) exp(j theta / 2)

@@ -16,7 +16,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::linalg::lyapunov::{Kind, Lyapunov, require_stable_pole};
+use crate::linalg::lyapunov::{Kind, Lyapunov, require_regular_at_rest, require_stable_pole};
 use crate::linalg::{Order, eigenvalues, sym};
 use crate::{Error, Result, StateSpace, check};
 
@@ -35,7 +35,9 @@ impl StateSpace {
     /// bad `w`; [`Error::Unstable`] naming the pole on or beyond the stability
     /// boundary (a real part not below `-1000 eps` times the pole's modulus,
     /// so that the slow poles of a stiff system count as stable and a pole at
-    /// `0` or on the imaginary axis does not); [`Error::Infinite`] for a continuous system whose
+    /// `0` or on the imaginary axis does not; the pole `0` (`1`, discrete) when
+    /// `A` (`I - A`) is singular to working precision, each pivot against its
+    /// own row, whatever the rounding of the eigenvalues made of it); [`Error::Infinite`] for a continuous system whose
     /// feedthrough sees the noise (`D W D' != 0`: white noise passed straight
     /// to the output has infinite variance); the errors of
     /// [`StateSpace::new`] for an invalid system.
@@ -96,7 +98,9 @@ impl StateSpace {
     /// [`Error::Unstable`] naming the pole on or beyond the stability
     /// boundary (a real part not below `-1000 eps` times the pole's modulus,
     /// so that the slow poles of a stiff system count as stable and a pole at
-    /// `0` or on the imaginary axis does not), [`Error::Infinite`] for a continuous system with `D != 0`,
+    /// `0` or on the imaginary axis does not; the pole `0` (`1`, discrete) when
+    /// `A` (`I - A`) is singular to working precision, each pivot against its
+    /// own row, whatever the rounding of the eigenvalues made of it), [`Error::Infinite`] for a continuous system with `D != 0`,
     /// the errors of [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
@@ -160,7 +164,8 @@ impl StateSpace {
         }
         poles
             .into_iter()
-            .try_for_each(|pole| require_stable_pole(kind, pole))
+            .try_for_each(|pole| require_stable_pole(kind, pole))?;
+        require_regular_at_rest(&self.a, kind)
     }
 }
 

@@ -44,7 +44,9 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::{Kind, Lyapunov, load, require_stable_pole, small_sylvester, store};
+use super::{
+    Kind, Lyapunov, load, require_regular_at_rest, require_stable_pole, small_sylvester, store,
+};
 use crate::check::all_finite;
 use crate::{Error, Result, check};
 
@@ -85,7 +87,7 @@ impl Lyapunov {
             };
             require_stable_pole(self.kind, pole)?;
         }
-        Ok(())
+        require_regular_at_rest(&self.a, self.kind)
     }
 
     /// `R` upper triangular with `R R' = Y` for `T` and the upper triangular
@@ -315,8 +317,9 @@ fn checked(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<()> {
 ///
 /// [`Error::Shape`] unless `A` is square and `B` has as many rows,
 /// [`Error::NonFinite`], [`Error::Unstable`] naming an eigenvalue of `A`
-/// that is not in the open left half-plane (to a relative margin of
-/// `1000 eps`: the method needs strict stability), [`Error::NoConvergence`]
+/// that is not in the open left half-plane (to a margin of `1000 eps` of
+/// its modulus: the method needs strict stability), or the pole `0` when `A`
+/// is singular to working precision, [`Error::NoConvergence`]
 /// if the Schur iteration fails, [`Error::Unsupported`] when a 2x2 block of
 /// the Schur form is too far from normal or the factor overflows.
 ///
@@ -352,7 +355,8 @@ pub fn lyap_factor(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// # Errors
 ///
 /// As [`lyap_factor`]; [`Error::Unstable`] names an eigenvalue of `A` that
-/// is not inside the unit circle (to a relative margin of `1000 eps`).
+/// is not inside the unit circle (to a relative margin of `1000 eps`), or
+/// the pole `1` when `I - A` is singular to working precision.
 ///
 /// # Examples
 ///

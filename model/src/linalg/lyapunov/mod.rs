@@ -74,6 +74,31 @@ pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>) -> Result<()> 
     }
 }
 
+/// Fails with [`Error::Unstable`] naming the pole `0` (`1`, discrete) when
+/// `A` (`I - A`) is singular to working precision, as the frequency
+/// response judges it at `s = 0` (`z = 1`).
+///
+/// The relative margin of [`require_stable_pole`] trusts each computed
+/// pole; a pole at rest of a stiff `A` is computed off it by the rounding
+/// of the Schur form (`1.6e-8` beside poles of modulus `3e4`), on either
+/// side. The pivots of `A` itself, each against its own row, see it.
+pub(crate) fn require_regular_at_rest(a: &DMatrix<f64>, kind: Kind) -> Result<()> {
+    let (discrete, pole) = match kind {
+        Kind::Continuous => (false, Complex::new(0.0, 0.0)),
+        Kind::Discrete => (true, Complex::new(1.0, 0.0)),
+    };
+    if crate::state_space::frequency_response::singular_at_rest(a, discrete) {
+        return Err(Error::Unstable {
+            pole,
+            region: match kind {
+                Kind::Continuous => "in the open left half-plane",
+                Kind::Discrete => "inside the unit circle",
+            },
+        });
+    }
+    Ok(())
+}
+
 /// The real Schur form of `A`, kept to solve several equations with the same `A`.
 pub(crate) struct Lyapunov {
     kind: Kind,
