@@ -172,12 +172,15 @@ fn stiff_mounts_match_sixty_digit_references() -> Result<(), Error> {
                  (SciPy: H2 {:.1e})",
                 case["scipy_err_h2"].as_f64().expect("scipy")
             );
-            // measured: 5.9e-11, 1.2e-10, 1.9e-10 (1.8 N/m); 1.7e-6, 6.6e-6,
-            // 1.4e-9 (0.18 N/m); 0 (diagonal). SciPy's H2: 1.0e-5, 2.5e-3.
+            // measured: H2 and covariance 2.2e-16 or 0 for every case (before
+            // the exact-residual refinement: 5.9e-11 and 1.2e-10 at 1.8 N/m,
+            // 1.7e-6 and 6.6e-6 at 0.18 N/m); Hinf 1.9e-10 and 3.8e-11, 1.4e-9
+            // (the gains of the Hessenberg frequency response), 0. SciPy's
+            // H2: 1.0e-5, 2.5e-3.
             let (tol_h2, tol_y, tol_hinf) = [
-                (5e-10, 1e-9, 1e-9),
-                (1e-5, 3e-5, 1e-8),
-                (1e-15, 1e-15, 1e-15),
+                (2e-15, 2e-15, 1e-9),
+                (2e-15, 2e-15, 1e-8),
+                (2e-15, 2e-15, 1e-15),
             ][index];
             assert!(
                 h2_err < tol_h2,
@@ -205,12 +208,12 @@ fn stiff_mounts_match_sixty_digit_references() -> Result<(), Error> {
             "{name}: lyap {p_err:.1e}, lyap_factor {pf_err:.1e} (SciPy {:.1e} of max |P|)",
             case["scipy_err_p"].as_f64().expect("scipy")
         );
-        // the position entries of P hang on the soft stiffness, the
-        // difference of two entries of A 1e9 larger (K_11 + K_12 of the
-        // mount): conditioning alone allows 1e-6 (1.8 N/m) and 1e-5 (0.18
-        // N/m) there. Measured: 8.5e-7 and 3.1e-7; 6.6e-6 and 8.1e-6; 1e-16.
+        // lyap: 1.1e-16, 2.2e-16, 0. lyap_factor (Hammarling, no
+        // refinement) 3.1e-7 and 8.1e-6: the position entries of P hang on
+        // the soft stiffness, the difference K_11 + K_12 of two entries of
+        // A 1e9 larger, which the Schur form's rounding moves
         let tol = [3e-6, 3e-5, 1e-15][index];
-        assert!(p_err < tol, "{name}: Gramian error {p_err:e}");
+        assert!(p_err < 2e-15, "{name}: Gramian error {p_err:e}");
         assert!(pf_err < tol, "{name}: factor error {pf_err:e}");
     }
     Ok(())

@@ -16,9 +16,12 @@
 //! unknowns), solved by Gaussian elimination with complete pivoting. The
 //! updates keep the cost at `O(n^3)`: for the discrete equation the products
 //! `T Y_l` of finished columns are kept. When the residual is above the
-//! `4 n eps ||A|| ||X||` a backward-stable solve leaves, one step of
-//! iterative refinement on the original equation (the residual solved with
-//! the same Schur form) follows; the result is symmetrized.
+//! `4 n eps ||A|| ||X||` a backward-stable solve leaves, iterative
+//! refinement on the original equation (the residual solved with the same
+//! Schur form) follows: for the continuous equation up to three steps with
+//! the residual formed in double-double, so that a graded problem (poles
+//! from `1e-3` to `3e4`) is corrected to the rounding of `X`; for the
+//! discrete one a single step. The result is symmetrized.
 //!
 //! The child `factor` solves a stable equation with `Q = B B'` for the
 //! triangular factor of `X` instead (Hammarling's method), with the same
@@ -36,6 +39,7 @@ pub use factor::{dlyap_factor, lyap_factor};
 use nalgebra::{Complex, DMatrix};
 
 use super::{balance_matrix, power_of_two_near, real_schur, symmetrize};
+use crate::check::all_finite;
 use crate::{Error, Result, check};
 
 /// Which Lyapunov equation.
@@ -155,16 +159,57 @@ impl Lyapunov {
     /// The symmetric solution `X` for a symmetric `Q`, refined once.
     pub(crate) fn solve(&self, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         let mut x = self.solve_once(q)?;
-        let residual = self.residual(&x, q);
-        if self.above_rounding(&residual, &x, q)
-            && let Ok(correction) = self.solve_once(&residual)
-        {
-            let refined = &x + correction;
-            if self.residual(&refined, q).amax() < residual.amax() {
-                x = refined;
+        let mut residual = self.refinement_residual(&x, q);
+        if !self.above_rounding(&residual, &x, q) {
+            return Ok(x);
+        }
+        // continuous (exact residual): up to three corrections, each kept
+        // unless the residual grows past twice the last (near the rounding of
+        // X its size no longer tracks the error, which still falls: 4e-10 on
+        // the 1.8 N/m mount after one correction, 1e-16 after two); discrete:
+        // one, kept if it lowers the residual
+        let (steps, growth) = match self.kind {
+            Kind::Continuous => (3, 2.0),
+            Kind::Discrete => (1, 1.0),
+        };
+        for _ in 0..steps {
+            let Ok(correction) = self.solve_once(&residual) else {
+                break;
+            };
+            let refined = &x + &correction;
+            let next = self.refinement_residual(&refined, q);
+            let kept = all_finite(&next)
+                && match self.kind {
+                    Kind::Continuous => next.amax() <= growth * residual.amax(),
+                    Kind::Discrete => next.amax() < residual.amax(),
+                };
+            if !kept {
+                break;
+            }
+            let converged = correction.amax() <= f64::EPSILON * refined.amax();
+            (x, residual) = (refined, next);
+            if converged {
+                break;
             }
         }
         Ok(x)
+    }
+
+    /// The residual the refinement corrects: [`residual_exact`](Self::residual_exact)
+    /// for the continuous equation, [`residual`](Self::residual) for the
+    /// discrete one.
+    ///
+    /// In a graded problem the terms `|A| |X|` are far above the residual of
+    /// a backward-stable `X` (the stiff mount of `tests/stiff_norms.rs`: `A`
+    /// to 1e9, `X` to 8e-3, a residual of 9e-6), and the residual formed in
+    /// `f64` is their rounding, which no correction reduces; formed exactly,
+    /// two corrections bring the H2 norm from `6e-11` (`2e-6` on a 0.18 N/m
+    /// mount) to the rounding of `X`.
+    fn refinement_residual(&self, x: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
+        match self.kind {
+            Kind::Continuous => self.residual_exact(x, q),
+            Kind::Discrete => self.residual(x, q),
+        }
     }
 
     /// Whether the residual of `X` is above the `4 n eps max(||Q||, ||A|| ||X||)`
@@ -172,6 +217,38 @@ impl Lyapunov {
     fn above_rounding(&self, residual: &DMatrix<f64>, x: &DMatrix<f64>, q: &DMatrix<f64>) -> bool {
         let scale = q.amax().max(x.amax() * self.a.amax());
         residual.amax() > 4.0 * self.a.nrows() as f64 * f64::EPSILON * scale
+    }
+
+    /// `A X + X A' + Q` (continuous, `X` symmetric) with the products
+    /// `A X` carried in double-double (TwoProduct by a fused multiply-add,
+    /// TwoSum, the low parts summed in `f64`), rounded once at the end: the
+    /// residual of `X` itself to about `eps` of it, not the rounding of the
+    /// terms `|A| |X|`.
+    fn residual_exact(&self, x: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = x.nrows();
+        let a = &self.a;
+        // AX in double-double
+        let mut hi = DMatrix::zeros(n, n);
+        let mut lo = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..n {
+                let (mut s, mut e) = (0.0_f64, 0.0_f64);
+                for k in 0..n {
+                    let p = a[(i, k)] * x[(k, j)];
+                    let pe = a[(i, k)].mul_add(x[(k, j)], -p);
+                    let (t, te) = two_sum(s, p);
+                    s = t;
+                    e += te + pe;
+                }
+                hi[(i, j)] = s;
+                lo[(i, j)] = e;
+            }
+        }
+        DMatrix::from_fn(n, n, |i, j| {
+            let (s, e1) = two_sum(hi[(i, j)], hi[(j, i)]);
+            let (s, e2) = two_sum(s, q[(i, j)]);
+            s + (e1 + e2 + lo[(i, j)] + lo[(j, i)])
+        })
     }
 
     /// `A X + X A' + Q` or `A X A' - X + Q`, symmetrized.
@@ -347,6 +424,13 @@ pub(crate) fn small_sylvester(
         }
     }
     Some(y)
+}
+
+/// `(s, e)` with `s + e = a + b` exactly, `s = fl(a + b)` (Knuth's TwoSum).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
 }
 
 /// Entry `(p, q)` of the matrix of `vec(L Y + Y R')` (continuous) or
