@@ -16,9 +16,12 @@
 //! unknowns), solved by Gaussian elimination with complete pivoting. The
 //! updates keep the cost at `O(n^3)`: for the discrete equation the products
 //! `T Y_l` of finished columns are kept. When the residual is above the
-//! `4 n eps ||A|| ||X||` a backward-stable solve leaves, one step of
-//! iterative refinement on the original equation (the residual solved with
-//! the same Schur form) follows; the result is symmetrized.
+//! `4 n eps ||A|| ||X||` a backward-stable solve leaves, iterative
+//! refinement on the original equation (the residual solved with the same
+//! Schur form) follows: for the continuous equation up to three steps with
+//! the residual formed in double-double, so that a graded problem (poles
+//! from `1e-3` to `3e4`) is corrected to the rounding of `X`; for the
+//! discrete one a single step. The result is symmetrized.
 //!
 //! The child `factor` solves a stable equation with `Q = B B'` for the
 //! triangular factor of `X` instead (Hammarling's method), with the same
@@ -35,7 +38,8 @@ pub use factor::{dlyap_factor, lyap_factor};
 
 use nalgebra::{Complex, DMatrix};
 
-use super::{balance_matrix, real_schur, symmetrize};
+use super::{balance_matrix, power_of_two_near, real_schur, symmetrize};
+use crate::check::all_finite;
 use crate::{Error, Result, check};
 
 /// Which Lyapunov equation.
@@ -49,9 +53,13 @@ pub(crate) enum Kind {
 
 /// Fails with [`Error::Unstable`] unless `pole` is strictly stable for
 /// `kind` to a relative margin of `1000 eps`: modulus below `1 - 1000 eps`
-/// (discrete), real part below `-1000 eps max(scale, |pole|)` (continuous,
-/// `scale` the largest entry of `A`).
-pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>, scale: f64) -> Result<()> {
+/// (discrete), real part below `-1000 eps |pole|` (continuous).
+///
+/// The continuous margin is relative to the pole's own modulus, not to the
+/// size of `A`: a stiff system keeps its slow poles (`-1e-3` beside
+/// `-1e10`), while a pole at `0` or on the imaginary axis is refused
+/// however small its neighbours are.
+pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>) -> Result<()> {
     let margin = 1e3 * f64::EPSILON;
     match kind {
         Kind::Discrete if pole.norm().is_nan() || pole.norm() >= 1.0 - margin => {
@@ -60,7 +68,7 @@ pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>, scale: f64) ->
                 region: "inside the unit circle",
             })
         }
-        Kind::Continuous if pole.re.is_nan() || pole.re >= -margin * scale.max(pole.norm()) => {
+        Kind::Continuous if pole.re.is_nan() || pole.re >= -margin * pole.norm() => {
             Err(Error::Unstable {
                 pole,
                 region: "in the open left half-plane",
@@ -68,6 +76,31 @@ pub(crate) fn require_stable_pole(kind: Kind, pole: Complex<f64>, scale: f64) ->
         }
         _ => Ok(()),
     }
+}
+
+/// Fails with [`Error::Unstable`] naming the pole `0` (`1`, discrete) when
+/// `A` (`I - A`) is singular to working precision, as the frequency
+/// response judges it at `s = 0` (`z = 1`).
+///
+/// The relative margin of [`require_stable_pole`] trusts each computed
+/// pole; a pole at rest of a stiff `A` is computed off it by the rounding
+/// of the Schur form (`1.6e-8` beside poles of modulus `3e4`), on either
+/// side. The pivots of `A` itself, each against its own row, see it.
+pub(crate) fn require_regular_at_rest(a: &DMatrix<f64>, kind: Kind) -> Result<()> {
+    let (discrete, pole) = match kind {
+        Kind::Continuous => (false, Complex::new(0.0, 0.0)),
+        Kind::Discrete => (true, Complex::new(1.0, 0.0)),
+    };
+    if crate::state_space::frequency_response::singular_at_rest(a, discrete) {
+        return Err(Error::Unstable {
+            pole,
+            region: match kind {
+                Kind::Continuous => "in the open left half-plane",
+                Kind::Discrete => "inside the unit circle",
+            },
+        });
+    }
+    Ok(())
 }
 
 /// The real Schur form of `A`, kept to solve several equations with the same `A`.
@@ -80,9 +113,6 @@ pub(crate) struct Lyapunov {
     t: DMatrix<f64>,
     /// `(start, size)` of each diagonal block of `T`.
     blocks: Vec<(usize, usize)>,
-    /// Smallest admissible pivot of the small systems, as LAPACK's `dtrsyl`:
-    /// `eps` times the largest entry of `T` (or of `T` squared, discrete).
-    tiny: f64,
 }
 
 impl Lyapunov {
@@ -116,14 +146,8 @@ impl Lyapunov {
             blocks.push((i, size));
             i += size;
         }
-        let size = t.amax();
-        let size = match kind {
-            Kind::Continuous => size,
-            Kind::Discrete => size.max(size * size).max(1.0),
-        };
         Ok(Self {
             kind,
-            tiny: (f64::EPSILON * size).max(f64::MIN_POSITIVE),
             a: a.clone(),
             s,
             u,
@@ -135,16 +159,57 @@ impl Lyapunov {
     /// The symmetric solution `X` for a symmetric `Q`, refined once.
     pub(crate) fn solve(&self, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         let mut x = self.solve_once(q)?;
-        let residual = self.residual(&x, q);
-        if self.above_rounding(&residual, &x, q)
-            && let Ok(correction) = self.solve_once(&residual)
-        {
-            let refined = &x + correction;
-            if self.residual(&refined, q).amax() < residual.amax() {
-                x = refined;
+        let mut residual = self.refinement_residual(&x, q);
+        if !self.above_rounding(&residual, &x, q) {
+            return Ok(x);
+        }
+        // continuous (exact residual): up to three corrections, each kept
+        // unless the residual grows past twice the last (near the rounding of
+        // X its size no longer tracks the error, which still falls: 4e-10 on
+        // the 1.8 N/m mount after one correction, 1e-16 after two); discrete:
+        // one, kept if it lowers the residual
+        let (steps, growth) = match self.kind {
+            Kind::Continuous => (3, 2.0),
+            Kind::Discrete => (1, 1.0),
+        };
+        for _ in 0..steps {
+            let Ok(correction) = self.solve_once(&residual) else {
+                break;
+            };
+            let refined = &x + &correction;
+            let next = self.refinement_residual(&refined, q);
+            let kept = all_finite(&next)
+                && match self.kind {
+                    Kind::Continuous => next.amax() <= growth * residual.amax(),
+                    Kind::Discrete => next.amax() < residual.amax(),
+                };
+            if !kept {
+                break;
+            }
+            let converged = correction.amax() <= f64::EPSILON * refined.amax();
+            (x, residual) = (refined, next);
+            if converged {
+                break;
             }
         }
         Ok(x)
+    }
+
+    /// The residual the refinement corrects: [`residual_exact`](Self::residual_exact)
+    /// for the continuous equation, [`residual`](Self::residual) for the
+    /// discrete one.
+    ///
+    /// In a graded problem the terms `|A| |X|` are far above the residual of
+    /// a backward-stable `X` (the stiff mount of `tests/stiff_norms.rs`: `A`
+    /// to 1e9, `X` to 8e-3, a residual of 9e-6), and the residual formed in
+    /// `f64` is their rounding, which no correction reduces; formed exactly,
+    /// two corrections bring the H2 norm from `6e-11` (`2e-6` on a 0.18 N/m
+    /// mount) to the rounding of `X`.
+    fn refinement_residual(&self, x: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
+        match self.kind {
+            Kind::Continuous => self.residual_exact(x, q),
+            Kind::Discrete => self.residual(x, q),
+        }
     }
 
     /// Whether the residual of `X` is above the `4 n eps max(||Q||, ||A|| ||X||)`
@@ -152,6 +217,38 @@ impl Lyapunov {
     fn above_rounding(&self, residual: &DMatrix<f64>, x: &DMatrix<f64>, q: &DMatrix<f64>) -> bool {
         let scale = q.amax().max(x.amax() * self.a.amax());
         residual.amax() > 4.0 * self.a.nrows() as f64 * f64::EPSILON * scale
+    }
+
+    /// `A X + X A' + Q` (continuous, `X` symmetric) with the products
+    /// `A X` carried in double-double (TwoProduct by a fused multiply-add,
+    /// TwoSum, the low parts summed in `f64`), rounded once at the end: the
+    /// residual of `X` itself to about `eps` of it, not the rounding of the
+    /// terms `|A| |X|`.
+    fn residual_exact(&self, x: &DMatrix<f64>, q: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = x.nrows();
+        let a = &self.a;
+        // AX in double-double
+        let mut hi = DMatrix::zeros(n, n);
+        let mut lo = DMatrix::zeros(n, n);
+        for j in 0..n {
+            for i in 0..n {
+                let (mut s, mut e) = (0.0_f64, 0.0_f64);
+                for k in 0..n {
+                    let p = a[(i, k)] * x[(k, j)];
+                    let pe = a[(i, k)].mul_add(x[(k, j)], -p);
+                    let (t, te) = two_sum(s, p);
+                    s = t;
+                    e += te + pe;
+                }
+                hi[(i, j)] = s;
+                lo[(i, j)] = e;
+            }
+        }
+        DMatrix::from_fn(n, n, |i, j| {
+            let (s, e1) = two_sum(hi[(i, j)], hi[(j, i)]);
+            let (s, e2) = two_sum(s, q[(i, j)]);
+            s + (e1 + e2 + lo[(i, j)] + lo[(j, i)])
+        })
     }
 
     /// `A X + X A' + Q` or `A X A' - X + Q`, symmetrized.
@@ -198,18 +295,11 @@ impl Lyapunov {
             for &(ri, bi) in self.blocks.iter().rev() {
                 let r = load(&rhs, ri, bi, bj);
                 // vec(T_ii Y + Y T_jj') = (I kron T_ii + T_jj kron I) vec(Y)
-                let op = |p: usize, q: usize| {
-                    operator(
-                        Kind::Continuous,
-                        bi,
-                        (p, q),
-                        |a, a2| t[(ri + a, ri + a2)],
-                        |b, b2| t[(cj + b, cj + b2)],
-                    )
-                };
-                let block = small_solve(bi * bj, op, r, self.tiny).ok_or(Error::Singular {
-                    what: "Lyapunov operator (eigenvalues of A with lambda_i + lambda_j = 0)",
-                })?;
+                let block = self
+                    .block_solve((ri, bi), (cj, bj), r)
+                    .ok_or(Error::Singular {
+                        what: "Lyapunov operator (eigenvalues of A with lambda_i + lambda_j = 0)",
+                    })?;
                 store(&mut y, ri, cj, bi, bj, &block);
                 eliminate_above(t, &mut rhs, ri, bi, bj, &block, -1.0);
             }
@@ -246,18 +336,11 @@ impl Lyapunov {
                     }
                 }
                 // vec(T_ii Y T_jj' - Y) = (T_jj kron T_ii - I) vec(Y)
-                let op = |p: usize, q: usize| {
-                    operator(
-                        Kind::Discrete,
-                        bi,
-                        (p, q),
-                        |a, a2| t[(ri + a, ri + a2)],
-                        |b, b2| t[(cj + b, cj + b2)],
-                    )
-                };
-                let block = small_solve(bi * bj, op, r, self.tiny).ok_or(Error::Singular {
-                    what: "Stein operator (eigenvalues of A with lambda_i lambda_j = 1)",
-                })?;
+                let block = self
+                    .block_solve((ri, bi), (cj, bj), r)
+                    .ok_or(Error::Singular {
+                        what: "Stein operator (eigenvalues of A with lambda_i lambda_j = 1)",
+                    })?;
                 store(&mut y, ri, cj, bi, bj, &block);
                 eliminate_above(t, &mut partial, ri, bi, bj, &block, 1.0);
             }
@@ -266,6 +349,88 @@ impl Lyapunov {
         }
         Ok(y)
     }
+
+    /// The block `Y_ij` (`bi x bj`, column-major) of `T_ii Y + Y T_jj' = R`
+    /// (continuous) or `T_ii Y T_jj' - Y = R` (discrete) for the block `r` of
+    /// the right-hand side; `None` when the operator is singular to the
+    /// precision of the two blocks (see [`small_sylvester`]).
+    fn block_solve(
+        &self,
+        (ri, bi): (usize, usize),
+        (cj, bj): (usize, usize),
+        r: [f64; 4],
+    ) -> Option<[f64; 4]> {
+        let t = &self.t;
+        small_sylvester(
+            self.kind,
+            (bi, |a, a2| t[(ri + a, ri + a2)]),
+            (bj, |b, b2| t[(cj + b, cj + b2)]),
+            r,
+        )
+    }
+}
+
+/// `D = diag(1, delta)`, `delta` a power of two, with `D^-1 M D` of equal
+/// off-diagonal moduli (`[a  b delta; c / delta  d]`), as `[1, delta]`; `[1, 1]`
+/// for a 1x1 block or a zero off-diagonal.
+fn normalizing(order: usize, m: &impl Fn(usize, usize) -> f64) -> [f64; 2] {
+    if order < 2 {
+        return [1.0, 1.0];
+    }
+    let (b, c) = (m(0, 1).abs(), m(1, 0).abs());
+    if b > 0.0 && c > 0.0 && (c / b).is_finite() {
+        [1.0, power_of_two_near((c / b).sqrt())]
+    } else {
+        [1.0, 1.0]
+    }
+}
+
+/// The `bi x bj` solution `Y` (column-major) of `L Y + Y R' = r`
+/// (continuous) or `L Y R' - Y = r` (discrete) for blocks `L` (`bi x bi`)
+/// and `R` (`bj x bj`), `bi, bj <= 2`, given by their entries; `None` when
+/// the operator is singular to the precision of its blocks (a pivot not
+/// above [`pivot_floor`] of their largest entries).
+///
+/// It is solved for `Y~ = D_L^-1 Y D_R^-1` with both blocks in the
+/// normal-like form `D^-1 M D` of [`normalizing`] (exact powers of two): a
+/// 2x2 block of a graded problem, off-diagonal entries `2e3` and `5e-8`
+/// about eigenvalues of modulus `1e-2`, would otherwise pivot first on
+/// entries of its own size, leaving the pivots that carry its eigenvalues
+/// at the rounding level of those entries.
+pub(crate) fn small_sylvester(
+    kind: Kind,
+    (bi, l): (usize, impl Fn(usize, usize) -> f64),
+    (bj, r): (usize, impl Fn(usize, usize) -> f64),
+    rhs: [f64; 4],
+) -> Option<[f64; 4]> {
+    let (dl, dr) = (normalizing(bi, &l), normalizing(bj, &r));
+    let left = |a: usize, a2: usize| l(a, a2) * dl[a2] / dl[a];
+    let right = |b: usize, b2: usize| r(b, b2) * dr[b2] / dr[b];
+    let size = |order: usize, entry: &dyn Fn(usize, usize) -> f64| {
+        (0..order * order).fold(0.0_f64, |m, k| m.max(entry(k % order, k / order).abs()))
+    };
+    let tiny = pivot_floor(kind, size(bi, &left), size(bj, &right));
+    let mut scaled = [0.0; 4];
+    for b in 0..bj {
+        for a in 0..bi {
+            scaled[a + bi * b] = rhs[a + bi * b] / (dl[a] * dr[b]);
+        }
+    }
+    let op = |p: usize, q: usize| operator(kind, bi, (p, q), left, right);
+    let mut y = small_solve(bi * bj, op, scaled, tiny)?;
+    for b in 0..bj {
+        for a in 0..bi {
+            y[a + bi * b] *= dl[a] * dr[b];
+        }
+    }
+    Some(y)
+}
+
+/// `(s, e)` with `s + e = a + b` exactly, `s = fl(a + b)` (Knuth's TwoSum).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
 }
 
 /// Entry `(p, q)` of the matrix of `vec(L Y + Y R')` (continuous) or
@@ -293,6 +458,25 @@ pub(crate) fn operator(
         }
         Kind::Discrete => right(b, b2) * left(a, a2) - if p == q { 1.0 } else { 0.0 },
     }
+}
+
+/// Smallest admissible pivot of the small system coupling two diagonal
+/// blocks whose largest entries are `left` and `right` (the operator
+/// `I kron L + R kron I`, or `R kron L - I`): `eps (|L| + |R|)`
+/// (continuous), `eps max(1, |L| |R|)` (discrete).
+///
+/// The floor is the rounding level of that operator's own entries, so that
+/// `lambda_i + lambda_j` (`lambda_i lambda_j - 1`) is judged against the
+/// sizes of `lambda_i` and `lambda_j`, not against the fastest mode of `A`:
+/// a slow pair beside a pole at `-1e10` is regular, two eigenvalues summing
+/// to zero to their own working precision are singular. (LAPACK's `dtrsyl`
+/// uses `eps max |T|` for all blocks, which refuses graded problems.)
+pub(crate) fn pivot_floor(kind: Kind, left: f64, right: f64) -> f64 {
+    let size = match kind {
+        Kind::Continuous => left + right,
+        Kind::Discrete => (left * right).max(1.0),
+    };
+    (f64::EPSILON * size).max(f64::MIN_POSITIVE)
 }
 
 /// `target[0..ri, :] += sign * T[0..ri, ri..ri+bi] * block` (block column-major
@@ -342,7 +526,7 @@ fn store(y: &mut DMatrix<f64>, ri: usize, cj: usize, bi: usize, bj: usize, block
 
 /// Solves the `k x k` system (`k <= 4` unknowns, `op(p, q)` its entries) for
 /// `rhs` by Gaussian elimination with complete pivoting; `None` when a pivot
-/// falls below `tiny`.
+/// is not above `tiny` (see [`pivot_floor`]).
 fn small_solve(
     k: usize,
     op: impl Fn(usize, usize) -> f64,
@@ -365,7 +549,7 @@ fn small_solve(
                 }
             }
         }
-        if best.is_nan() || best < tiny {
+        if best.is_nan() || best <= tiny {
             return None;
         }
         m.swap(p, bi);
@@ -420,8 +604,10 @@ fn checked(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<()> {
 /// [`Error::Shape`] unless `A` is square and `Q` of the same order,
 /// [`Error::NonFinite`], [`Error::NotSymmetric`] for `Q`,
 /// [`Error::Singular`] when two eigenvalues of `A` sum to zero to working
-/// precision (no unique solution), [`Error::NoConvergence`] if the Schur
-/// iteration fails.
+/// precision relative to their own size (`|lambda_i + lambda_j|` at the
+/// rounding level of `|lambda_i| + |lambda_j|`, not of the largest entry of
+/// `A`: a slow pair beside a fast pole is solved; no unique solution
+/// otherwise), [`Error::NoConvergence`] if the Schur iteration fails.
 ///
 /// # Examples
 ///
@@ -456,7 +642,7 @@ pub fn lyap(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// # Errors
 ///
 /// As [`lyap`]; [`Error::Singular`] when two eigenvalues of `A` have product
-/// one to working precision.
+/// one to working precision (relative to `max(1, |lambda_i lambda_j|)`).
 ///
 /// # Examples
 ///
