@@ -155,6 +155,23 @@ pub enum Error {
         /// `"in the open left half-plane"` or `"inside the unit circle"`.
         region: &'static str,
     },
+    /// A frequency response asked at frequencies where the system has a pole
+    /// (on the imaginary axis, or on the unit circle), to working
+    /// precision. Every other frequency of the list is regular: the same
+    /// call without the `indices` succeeds.
+    #[error(
+        "{what} is singular to working precision (a pole on the axis) at omega = {omega:?} rad/s (indices {indices:?}); the other {regular} frequencies are regular"
+    )]
+    SingularFrequencies {
+        /// The matrix that is singular (`"sI - A"`, `"K - w^2 M + j w C"`).
+        what: &'static str,
+        /// The positions of the singular frequencies in the list asked for.
+        indices: Vec<usize>,
+        /// Those frequencies (rad/s).
+        omega: Vec<f64>,
+        /// How many frequencies of the list are regular.
+        regular: usize,
+    },
     /// A quantity asked for is infinite (a continuous system with
     /// feedthrough has infinite output variance under white noise).
     #[error("{quantity} is infinite: {reason}")]

@@ -302,24 +302,19 @@ fn a_sweep_through_an_undamped_mode_names_only_that_frequency() {
     .expect("valid");
     let omega = [0.0, 1.0, 2.0, 3.0];
     let err = sys.frequency_response(&omega).unwrap_err();
-    let Error::InvalidArgument {
-        name: "omega",
-        reason,
-    } = &err
-    else {
-        panic!("{err}");
-    };
-    assert!(
-        reason.starts_with("omega[2] = 2 rad/s: sI - A is singular"),
-        "{reason}"
+    assert_eq!(
+        err,
+        Error::SingularFrequencies {
+            what: "sI - A",
+            indices: vec![2],
+            omega: vec![2.0],
+            regular: 3,
+        }
     );
     assert!(
-        reason.contains("the other 3 of 4 frequencies are regular"),
-        "{reason}"
-    );
-    assert!(
-        !reason.contains("omega[0]") && !reason.contains("omega[3]"),
-        "{reason}"
+        err.to_string()
+            .contains("the other 3 frequencies are regular"),
+        "{err}"
     );
     // the rest of the sweep, without it
     let fr = sys.frequency_response(&[0.0, 1.0, 3.0]).expect("regular");
@@ -332,14 +327,10 @@ fn a_sweep_through_an_undamped_mode_names_only_that_frequency() {
         );
     }
     // two singular frequencies are both named; the second-order path alike
-    let err = sys
-        .frequency_response(&[2.0, 1.0, 2.0])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("omega[0] = 2 rad/s, omega[2] = 2 rad/s"),
-        "{err}"
-    );
+    assert!(matches!(
+        sys.frequency_response(&[2.0, 1.0, 2.0]),
+        Err(Error::SingularFrequencies { indices, regular: 1, .. }) if indices == [0, 2]
+    ));
     let one = |v| DMatrix::from_element(1, 1, v);
     let mut out = OutputMap::zeros(1, 1, 0, 1);
     out.q[(0, 0)] = 1.0;
@@ -347,12 +338,15 @@ fn a_sweep_through_an_undamped_mode_names_only_that_frequency() {
         .and_then(|s| s.with_force_inputs(["u"], one(1.0)))
         .and_then(|s| s.with_outputs(["x"], out))
         .expect("valid");
-    let err = model.frequency_response(&omega).unwrap_err().to_string();
-    assert!(
-        err.contains("omega[2] = 2 rad/s: K - w^2 M + j w C is singular"),
-        "{err}"
+    assert_eq!(
+        model.frequency_response(&omega).unwrap_err(),
+        Error::SingularFrequencies {
+            what: "K - w^2 M + j w C",
+            indices: vec![2],
+            omega: vec![2.0],
+            regular: 3,
+        }
     );
-    assert!(err.contains("the other 3 of 4"), "{err}");
 }
 
 #[test]
@@ -441,5 +435,43 @@ fn a_floating_body_on_a_stiff_part_is_unstable_in_every_realization() -> Result<
             ));
         }
     }
+    Ok(())
+}
+
+/// Covariance and H2 are linear in `W` and in `(B, D)`: a noise intensity
+/// near `f64::MAX`, or a tiny `B`, is solved after an exact power-of-two
+/// scaling. The fuzz found `W = diag(0, 6.7e299)` on a pole at -1.25e-8
+/// giving `Ok(NaN)` (the state covariance overflowed, and `C = 0` times it).
+#[test]
+fn covariance_and_h2_scale_the_noise_and_refuse_only_what_overflows() -> Result<(), Error> {
+    let one = |v| DMatrix::from_element(1, 1, v);
+    let a = -1.250_930_668_021_093_3e-8;
+    let blind = StateSpace::new(
+        one(a),
+        DMatrix::from_row_slice(1, 2, &[0.0, 9.931_740_623_906_29]),
+        one(0.0),
+        DMatrix::zeros(1, 2),
+    )?;
+    let w = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 6.737_013_879_483_703e299]);
+    assert_eq!(blind.covariance(&w)?[(0, 0)], 0.0);
+    // y = x, x' = a x + b v: variance b^2 W / (2 |a|), here 1e-300 * 2^-k scales
+    let seen = StateSpace::new(one(-2.0), one(1.0), one(1.0), one(0.0))?;
+    for w in [1e-310, 1e-300, 1.0, 1e300, f64::MAX / 2.0] {
+        let y = seen.covariance(&one(w))?[(0, 0)];
+        assert!((y / (w / 4.0) - 1.0).abs() < 1e-15, "{w}: {y:e}");
+    }
+    // beyond f64: 2 |a| below 1 makes the variance exceed MAX
+    let slow = StateSpace::new(one(-0.25), one(1.0), one(1.0), one(0.0))?;
+    assert!(matches!(
+        slow.covariance(&one(f64::MAX)),
+        Err(Error::Unsupported { .. })
+    ));
+    // H2 = |b| / sqrt(2 |a|) for B from 1e-200 to 1e200
+    for b in [1e-200, 1.0, 1e200] {
+        let sys = StateSpace::new(one(-2.0), one(b), one(1.0), one(0.0))?;
+        assert!((sys.h2_norm()? / (b / 2.0) - 1.0).abs() < 1e-15, "{b}");
+    }
+    let huge = StateSpace::new(one(-1e-10), one(1e300), one(1e10), one(0.0))?;
+    assert!(matches!(huge.h2_norm(), Err(Error::Unsupported { .. })));
     Ok(())
 }

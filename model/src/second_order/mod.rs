@@ -357,10 +357,12 @@ pub trait SecondOrderModel {
     ///
     /// As [`SecondOrderModel::physical`] for the model checks;
     /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) (`"omega"`)
-    /// for a negative or non-finite frequency, or when `Z` is singular to
-    /// working precision at some frequencies (an undamped mode there): every
-    /// frequency is evaluated first, and the one error names each singular
-    /// frequency (index and value), so that they can be dropped from the list.
+    /// for a negative or non-finite frequency;
+    /// [`Error::SingularFrequencies`](crate::Error::SingularFrequencies) when
+    /// `Z` is singular to working precision at some frequencies (an undamped
+    /// mode there): every frequency is evaluated first, and the error lists
+    /// the singular ones (indices and values), so that the list without them
+    /// succeeds.
     ///
     /// # Examples
     ///

@@ -204,7 +204,7 @@ mod tests {
         // undamped at its natural frequency 2 rad/s
         assert!(matches!(
             sys.frequency_response(&[2.0]),
-            Err(Error::InvalidArgument { name: "omega", .. })
+            Err(Error::SingularFrequencies { regular: 0, .. })
         ));
     }
 }

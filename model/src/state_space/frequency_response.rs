@@ -204,7 +204,7 @@ pub(crate) fn check_frequencies(omega: &[f64]) -> Result<()> {
 /// first, so that one error lists every frequency to drop.
 pub(crate) fn responses_at(
     omega: &[f64],
-    what: &str,
+    what: &'static str,
     mut at: impl FnMut(f64) -> Option<DMatrix<Complex<f64>>>,
 ) -> Result<Vec<DMatrix<Complex<f64>>>> {
     let mut values = Vec::with_capacity(omega.len());
@@ -218,19 +218,11 @@ pub(crate) fn responses_at(
     if singular.is_empty() {
         return Ok(values);
     }
-    let listed: Vec<String> = singular
-        .iter()
-        .map(|&k| format!("omega[{k}] = {} rad/s", omega[k]))
-        .collect();
-    Err(Error::InvalidArgument {
-        name: "omega",
-        reason: format!(
-            "{}: {what} is singular to working precision (a pole on the axis); \
-             the other {} of {} frequencies are regular",
-            listed.join(", "),
-            omega.len() - singular.len(),
-            omega.len()
-        ),
+    Err(Error::SingularFrequencies {
+        what,
+        omega: singular.iter().map(|&k| omega[k]).collect(),
+        regular: omega.len() - singular.len(),
+        indices: singular,
     })
 }
 
@@ -277,11 +269,11 @@ impl StateSpace {
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] (`"omega"`) for a negative or non-finite
-    /// frequency, or when `sI - A` is singular to working precision at some
-    /// frequencies (`s` at a pole on the imaginary axis, or on the unit
-    /// circle): every frequency is evaluated first, and the one error names
-    /// each singular frequency (index and value) and only those, so that they
-    /// can be dropped and the rest of the sweep kept; the shape and finiteness
+    /// frequency; [`Error::SingularFrequencies`] when `sI - A` is singular to
+    /// working precision at some frequencies (`s` at a pole on the imaginary
+    /// axis, or on the unit circle): every frequency is evaluated first, and
+    /// the error lists the singular ones (indices and values) and only those,
+    /// so that the sweep without them succeeds; the shape and finiteness
     /// errors of [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
@@ -909,7 +901,7 @@ mod tests {
         // an undamped mode at 2 rad/s
         assert!(matches!(
             undamped.frequency_response(&[2.0]),
-            Err(Error::InvalidArgument { name: "omega", .. })
+            Err(Error::SingularFrequencies { regular: 0, .. })
         ));
         assert!(undamped.frequency_response(&[2.0 + 1e-6]).is_ok());
     }

@@ -18,7 +18,7 @@ use nalgebra::DMatrix;
 
 use crate::linalg::lyapunov::{Kind, Lyapunov, require_regular_at_rest, require_stable_pole};
 use crate::linalg::{Order, eigenvalues, sym};
-use crate::{Error, Result, StateSpace, check};
+use crate::{Error, Result, StateSpace, check, scale};
 
 impl StateSpace {
     /// Steady-state output covariance under white noise of intensity `w`
@@ -37,9 +37,11 @@ impl StateSpace {
     /// so that the slow poles of a stiff system count as stable and a pole at
     /// `0` or on the imaginary axis does not; the pole `0` (`1`, discrete) when
     /// `A` (`I - A`) is singular to working precision, each pivot against its
-    /// own row, whatever the rounding of the eigenvalues made of it); [`Error::Infinite`] for a continuous system whose
-    /// feedthrough sees the noise (`D W D' != 0`: white noise passed straight
-    /// to the output has infinite variance); the errors of
+    /// own row, whatever the rounding of the eigenvalues made of it);
+    /// [`Error::Infinite`] for a continuous system whose feedthrough sees the
+    /// noise (`D W D' != 0`: white noise passed straight
+    /// to the output has infinite variance); [`Error::Unsupported`] when an
+    /// entry of the covariance lies beyond the range of `f64`; the errors of
     /// [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
@@ -80,10 +82,21 @@ impl StateSpace {
                         .to_owned(),
             });
         }
-        let p = self.state_covariance(&(&self.b * w * self.b.transpose()))?;
+        // The covariance is linear in W: solve for W scaled by a power of two
+        // (exact) so that a W near f64::MAX or below 1e-300 neither overflows
+        // nor underflows in B W B', and scale the result back.
+        let e = scale::exponent(w.amax());
+        let w = w.map(|v| scale::ldexp(v, -e));
+        let p = self.state_covariance(&(&self.b * &w * self.b.transpose()))?;
         let mut y = sym(&(&self.c * p * self.c.transpose()));
         if self.is_discrete() {
-            y += dwd;
+            y += sym(&(&self.d * &w * self.d.transpose()));
+        }
+        let y = y.map(|v| scale::ldexp(v, e));
+        if y.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Unsupported {
+                reason: "the output covariance is beyond the range of f64".to_owned(),
+            });
         }
         Ok(y)
     }
@@ -100,7 +113,9 @@ impl StateSpace {
     /// so that the slow poles of a stiff system count as stable and a pole at
     /// `0` or on the imaginary axis does not; the pole `0` (`1`, discrete) when
     /// `A` (`I - A`) is singular to working precision, each pivot against its
-    /// own row, whatever the rounding of the eigenvalues made of it), [`Error::Infinite`] for a continuous system with `D != 0`,
+    /// own row, whatever the rounding of the eigenvalues made of it);
+    /// [`Error::Infinite`] for a continuous system with `D != 0`;
+    /// [`Error::Unsupported`] when the norm lies beyond the range of `f64`;
     /// the errors of [`StateSpace::new`] for an invalid system.
     ///
     /// # Examples
@@ -128,13 +143,26 @@ impl StateSpace {
                 reason: "a continuous system with feedthrough D != 0 has an impulse in its impulse response".to_owned(),
             });
         }
-        let p = self.state_covariance(&(&self.b * self.b.transpose()))?;
+        // The norm is linear in (B, D) together: solve with both scaled by a
+        // power of two (exact) so that B B' neither overflows nor underflows.
+        let e = scale::exponent(self.b.amax().max(self.d.amax()));
+        let (b, d) = (
+            self.b.map(|v| scale::ldexp(v, -e)),
+            self.d.map(|v| scale::ldexp(v, -e)),
+        );
+        let p = self.state_covariance(&(&b * b.transpose()))?;
         let mut energy = (&self.c * p * self.c.transpose()).trace();
         if self.is_discrete() {
-            energy += self.d.norm_squared();
+            energy += d.norm_squared();
         }
         // P is positive semidefinite; rounding may leave a zero energy at -0 or -tiny
-        Ok(energy.max(0.0).sqrt())
+        let norm = scale::ldexp(energy.max(0.0).sqrt(), e);
+        if !norm.is_finite() {
+            return Err(Error::Unsupported {
+                reason: "the H2 norm is beyond the range of f64".to_owned(),
+            });
+        }
+        Ok(norm)
     }
 
     /// The state covariance `P` for the noise input `B W B'` = `q`, after

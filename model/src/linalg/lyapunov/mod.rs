@@ -273,6 +273,14 @@ impl Lyapunov {
         let xb = &self.u * y * self.u.transpose();
         let mut x = DMatrix::from_fn(xb.nrows(), xb.ncols(), |i, j| xb[(i, j)] * s[i] * s[j]);
         symmetrize(&mut x);
+        if !all_finite(&x) {
+            // finite A and Q whose solution is beyond f64 (A = [[0, 1e300], [0, 0]]
+            // carries Q to 1e600 in the discrete equation)
+            return Err(Error::Unsupported {
+                reason: "the solution of the Lyapunov equation is beyond the range of f64"
+                    .to_owned(),
+            });
+        }
         Ok(x)
     }
 
@@ -607,7 +615,8 @@ fn checked(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<()> {
 /// precision relative to their own size (`|lambda_i + lambda_j|` at the
 /// rounding level of `|lambda_i| + |lambda_j|`, not of the largest entry of
 /// `A`: a slow pair beside a fast pole is solved; no unique solution
-/// otherwise), [`Error::NoConvergence`] if the Schur iteration fails.
+/// otherwise), [`Error::NoConvergence`] if the Schur iteration fails,
+/// [`Error::Unsupported`] when the solution lies beyond the range of `f64`.
 ///
 /// # Examples
 ///
@@ -663,6 +672,18 @@ pub fn dlyap(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_solution_beyond_f64_is_an_error() {
+        // A = [[0, 1e300], [0, 0]] is nilpotent (stable), X = Q + A Q A' with
+        // X[0][0] = 1 + 1e600
+        let a = DMatrix::from_row_slice(2, 2, &[1e-300, 1e300, 0.0, 0.0]);
+        let q = DMatrix::identity(2, 2);
+        assert!(matches!(dlyap(&a, &q), Err(Error::Unsupported { .. })));
+        let tame = DMatrix::from_row_slice(2, 2, &[1e-300, 1e100, 0.0, 0.0]);
+        let x = dlyap(&tame, &q).expect("1e200 is representable");
+        assert!((x[(0, 0)] / 1e200 - 1.0).abs() < 1e-14 && (x[(1, 1)] - 1.0).abs() < 1e-14);
+    }
 
     #[test]
     fn small_solve_permutes_back() {
