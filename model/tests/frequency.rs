@@ -149,3 +149,51 @@ fn an_undamped_mode_on_a_frequency_is_an_error_at_every_scale() {
         wrong.join("\n")
     );
 }
+
+/// Deep roll-off (docs/reliability.md): a chain of 40 unit masses on unit
+/// springs (grounded at the first), a force on the last, the displacement
+/// of the first, at 1000 rad/s, where the transfer is about 1e-240. The
+/// reference is the tridiagonal solve of `K - w^2 M` by forward
+/// elimination, exact to a few ulps here because every pivot is
+/// `-w^2 + 2` against couplings of 1. The second-order path keeps the
+/// digits; the state-space path does not (its error is printed).
+#[test]
+fn deep_roll_off_keeps_its_digits_on_the_second_order_path() {
+    let (n, w) = (40, 1000.0_f64);
+    let mut k = DMatrix::zeros(n, n);
+    for i in 0..n {
+        k[(i, i)] = if i + 1 < n { 2.0 } else { 1.0 };
+        if i + 1 < n {
+            k[(i, i + 1)] = -1.0;
+            k[(i + 1, i)] = -1.0;
+        }
+    }
+    let mut fu = DMatrix::zeros(n, 1);
+    fu[(n - 1, 0)] = 1.0;
+    let mut out = OutputMap::zeros(1, n, 0, 1);
+    out.q[(0, 0)] = 1.0;
+    let chain = SecondOrderSystem::new(DMatrix::identity(n, n), DMatrix::zeros(n, n), k.clone())
+        .and_then(|s| s.with_force_inputs(["f"], fu))
+        .and_then(|s| s.with_outputs(["x1"], out))
+        .expect("valid chain");
+    // reference: x solves (K - w^2 I) x = e_n. Eliminating from the first
+    // row down leaves pivots d_i and x_i = x_(i+1) / d_i (the coupling is
+    // -1), with x_n = 1 / d_n: x_1 is the product of the 1 / d_i.
+    let mut d = vec![0.0; n];
+    d[0] = k[(0, 0)] - w * w;
+    for i in 1..n {
+        d[i] = k[(i, i)] - w * w - 1.0 / d[i - 1];
+    }
+    let reference: f64 = d.iter().map(|v| 1.0 / v).product();
+    let direct = chain.frequency_response(&[w]).expect("regular").at(0)[(0, 0)];
+    let rel = (direct - Complex::new(reference, 0.0)).norm() / reference.abs();
+    let ss = chain
+        .physical()
+        .and_then(|p| p.frequency_response(&[w]))
+        .map(|fr| (fr.at(0)[(0, 0)] - Complex::new(reference, 0.0)).norm() / reference.abs());
+    println!(
+        "chain 40 at {w} rad/s: transfer {reference:e}, second order {rel:e}, state space {ss:?}"
+    );
+    assert!(reference.abs() > 0.0 && reference.is_finite());
+    assert!(rel < 1e-13, "second-order path: {rel:e}");
+}
