@@ -453,7 +453,7 @@ fn covariance_and_h2_scale_the_noise_and_refuse_only_what_overflows() -> Result<
         DMatrix::zeros(1, 2),
     )?;
     let w = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 6.737_013_879_483_703e299]);
-    assert_eq!(blind.covariance(&w)?[(0, 0)], 0.0);
+    assert_eq!(blind.covariance(&w)?[(0, 0)].abs().to_bits(), 0);
     // y = x, x' = a x + b v: variance b^2 W / (2 |a|), here 1e-300 * 2^-k scales
     let seen = StateSpace::new(one(-2.0), one(1.0), one(1.0), one(0.0))?;
     for w in [1e-310, 1e-300, 1.0, 1e300, f64::MAX / 2.0] {
