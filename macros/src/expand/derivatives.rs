@@ -11,7 +11,7 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::{Named, lit, names_const, poly, rational};
+use super::{Named, lit, names_const, poly, rational, symbol};
 use crate::derivatives::Partial;
 use crate::model::Model;
 
@@ -202,7 +202,49 @@ pub fn trait_fns(model: &Model, partials: &[Partial], all: &[Named], fixed: bool
     } else {
         dynamic_body(model, partials, all)
     };
+    let reads = model
+        .parameter_symbols()
+        .into_iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let (kl, field) = (lit(k), symbol(model, s));
+            quote!(::core::option::Option::Some(#kl) => ::core::result::Result::Ok(#field),)
+        });
+    let writes = model
+        .parameter_symbols()
+        .into_iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let kl = lit(k);
+            let n = &model.param(s).name;
+            let field = match s.element {
+                Some(i) => {
+                    let i = lit(i);
+                    quote!(next.#n[#i])
+                }
+                None => quote!(next.#n),
+            };
+            quote!(::core::option::Option::Some(#kl) => #field = value,)
+        });
     quote! {
+        fn parameter(&self, name: &str) -> #lm::Result<f64> {
+            match Self::parameter_index(name) {
+                #(#reads)*
+                _ => ::core::result::Result::Err(#lm::__private::unknown_parameter(name, &Self::PARAMETERS)),
+            }
+        }
+        fn with_parameter(&self, name: &str, value: f64) -> #lm::Result<Self>
+        where
+            Self: ::core::marker::Sized,
+        {
+            let mut next = *self;
+            match Self::parameter_index(name) {
+                #(#writes)*
+                _ => return ::core::result::Result::Err(#lm::__private::unknown_parameter(name, &Self::PARAMETERS)),
+            }
+            next.validate()?;
+            ::core::result::Result::Ok(next)
+        }
         fn parameter_names(&self) -> ::std::vec::Vec<&str> { Self::PARAMETERS.to_vec() }
         fn derivative(&self, name: &str) -> #lm::Result<#lm::ModelDerivative> {
             let ::core::option::Option::Some(parameter) = Self::parameter_index(name) else {

@@ -465,6 +465,60 @@ pub trait SecondOrderModel {
     fn derivative(&self, name: &str) -> Result<ModelDerivative> {
         Err(unknown_parameter(name, &self.parameter_names()))
     }
+
+    /// The current value of the parameter `name`, one of
+    /// [`parameter_names`](SecondOrderModel::parameter_names) (a member of
+    /// an array parameter as `"mw[2]"`). Models declared with `model!`
+    /// read their field; the default has no parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownName`](crate::Error::UnknownName) with
+    /// `kind: "parameter"`, listing the known names.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), DMatrix::from_element(1, 1, 1.0))?;
+    /// assert!(sys.parameter("k").is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    fn parameter(&self, name: &str) -> Result<f64> {
+        Err(unknown_parameter(name, &self.parameter_names()))
+    }
+
+    /// The same model with the parameter `name` set to `value`, checked
+    /// as the model checks its parameters (`validate()` of a `model!`
+    /// model: a mass must stay positive). Models declared with `model!`
+    /// implement it; the default has no parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownName`](crate::Error::UnknownName) with
+    /// `kind: "parameter"` for a name the model lacks;
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a
+    /// value the model rejects.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), DMatrix::from_element(1, 1, 1.0))?;
+    /// assert!(sys.with_parameter("k", 2.0).is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    fn with_parameter(&self, name: &str, value: f64) -> Result<Self>
+    where
+        Self: Sized,
+    {
+        let _ = value;
+        Err(unknown_parameter(name, &self.parameter_names()))
+    }
 }
 
 /// The error for a parameter `name` that is not among `known`.
