@@ -211,6 +211,10 @@ pub enum Error {
         /// What kind was expected.
         reason: &'static str,
     },
+    /// A design optimisation request that cannot be solved as given
+    /// ([`design::Problem::solve`](crate::design::Problem::solve)).
+    #[error("design: {0}")]
+    Design(crate::design::DesignError),
 }
 
 /// `` `a`, `b`, `c` `` (or `none` for an empty list), for error messages.

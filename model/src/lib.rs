@@ -10,6 +10,7 @@
 mod check;
 pub mod comfort;
 pub mod control;
+pub mod design;
 mod error;
 mod linalg;
 pub mod metrics;

@@ -224,7 +224,7 @@ pub fn trait_fns(model: &Model, partials: &[Partial], all: &[Named], fixed: bool
                 }
                 None => quote!(next.#n),
             };
-            quote!(::core::option::Option::Some(#kl) => #field = value,)
+            quote!(::core::option::Option::Some(#kl) => { #field = value; true })
         });
     quote! {
         fn parameter(&self, name: &str) -> #lm::Result<f64> {
@@ -238,9 +238,12 @@ pub fn trait_fns(model: &Model, partials: &[Partial], all: &[Named], fixed: bool
             Self: ::core::marker::Sized,
         {
             let mut next = *self;
-            match Self::parameter_index(name) {
+            let known = match Self::parameter_index(name) {
                 #(#writes)*
-                _ => return ::core::result::Result::Err(#lm::__private::unknown_parameter(name, &Self::PARAMETERS)),
+                _ => false,
+            };
+            if !known {
+                return ::core::result::Result::Err(#lm::__private::unknown_parameter(name, &Self::PARAMETERS));
             }
             next.validate()?;
             ::core::result::Result::Ok(next)

@@ -11,9 +11,11 @@
 //!   one factorization per frequency ([`SpectralOutput`]).
 
 mod modal;
+mod quadrature;
 mod spectral;
 
 pub use modal::{ModeSensitivity, REPEATED_TOLERANCE, model_modes, modes};
+pub use quadrature::{MAX_LEVEL, SpectralRule};
 pub use spectral::{
     SpectralGradient, SpectralNode, SpectralOutput, spectral_gradient, spectral_gradients,
 };

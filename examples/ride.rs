@@ -1,0 +1,73 @@
+//! Seat design on a 7-DoF truck: the seat suspension's stiffness and
+//! damping that minimise the ISO 2631-1 Wk-weighted r.m.s. acceleration at
+//! the seat surface on an ISO 8608 class-D road at 12 m/s, with the r.m.s.
+//! seat travel at most 15 mm.
+use std::time::Instant;
+
+use lumped::comfort::Weighting;
+use lumped::design::{Problem, RideRms};
+use lumped::road::{Iso8608, RoadInput};
+
+lumped::model! {
+    /// A truck in pitch and bounce, with a cab on mounts, a seat and a driver.
+    pub struct Truck {
+        params {
+            mb: 3000.0, jb: 4000.0, a: 1.3, b: 1.6, e: 1.0, mwf: 200.0, mwr: 250.0,
+            kf: 1.2e5, cf: 8.0e3, kr: 1.5e5, cr: 9.0e3, ktf: 9.0e5, ctf: 500.0, ktr: 1.1e6, ctr: 600.0,
+            mc: 400.0, kc: 6.0e4, cc: 3.0e3, ms: 25.0, ks: 2.0e4, cs: 600.0, md: 60.0, kd: 6.0e4, cd: 1.2e3,
+        }
+        dofs { y: mass(mb), theta: inertia(jb), yf: mass(mwf), yr: mass(mwr), zc: mass(mc), zs: mass(ms), zd: mass(md) }
+        inputs { front: displacement, rear: displacement }
+        elements {
+            spring_damper(kf, cf) between y - a*theta, yf;
+            spring_damper(kr, cr) between y + b*theta, yr;
+            spring_damper(ktf, ctf) between yf, front;
+            spring_damper(ktr, ctr) between yr, rear;
+            spring_damper(kc, cc) between zc, y - e*theta;
+            seat: spring_damper(ks, cs) between zs, zc;
+            spring_damper(kd, cd) between zd, zs;
+        }
+        outputs { seat_acc: acc(zs), driver_acc: acc(zd), seat_travel: deflection(seat) }
+    }
+}
+
+fn main() -> Result<(), lumped::Error> {
+    let speed = 12.0;
+    let road = RoadInput::iso8608(Iso8608::D, speed)
+        .wheel("front", 0.0)
+        .wheel("rear", 2.9 / speed);
+    let start = Instant::now();
+    let optimum = Problem::new(Truck::DEFAULT)
+        .vary("ks", 5_000.0, 150_000.0)
+        .vary("cs", 100.0, 10_000.0)
+        .minimise(RideRms::new(&road, "seat_acc").weighted(Weighting::Wk))
+        .subject_to(RideRms::new(&road, "seat_travel").at_most(0.010))
+        .solve()?;
+    let time = start.elapsed();
+    println!(
+        "a_w at the seat: {:.4} -> {:.4} m/s^2",
+        optimum.start_objective(),
+        optimum.objective()
+    );
+    for b in optimum.bounds() {
+        println!(
+            "  {} = {:.6e} (bounds {:e} .. {:e}, on {:?}, multiplier {:.3e})",
+            b.parameter, b.value, b.lower, b.upper, b.active, b.multiplier
+        );
+    }
+    for c in optimum.constraints() {
+        println!(
+            "  {} = {:.6e} <= {:e} (active {}, multiplier {:.3e})",
+            c.name, c.value, c.limit, c.active, c.multiplier
+        );
+    }
+    println!(
+        "KKT residual {:.1e}, {} iterations, {} evaluations, quadrature vs ride_rms {:.1e}, {:.1} ms",
+        optimum.kkt_residual(),
+        optimum.iterations(),
+        optimum.evaluations(),
+        optimum.quadrature_error(),
+        time.as_secs_f64() * 1e3
+    );
+    Ok(())
+}
