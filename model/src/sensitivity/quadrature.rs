@@ -35,10 +35,10 @@ const HIGH: f64 = 40.0;
 /// Panel lengths in `ln f` below [`LOW`], between [`LOW`] and [`HIGH`],
 /// above [`HIGH`], and the panel length in `f` times the longest delay
 /// between [`LOW`] and [`HIGH`], at level 0; each level halves them.
-const LOG_STEPS: (f64, f64, f64) = (1.0, 0.16, 1.0);
-const DELAY_STEP: f64 = 1.0;
+const LOG_STEPS: (f64, f64, f64) = (4.0, 0.64, 4.0);
+const DELAY_STEP: f64 = 4.0;
 /// Finest level [`SpectralRule::for_ride`] tries.
-pub const MAX_LEVEL: u32 = 5;
+pub const MAX_LEVEL: u32 = 7;
 
 /// A fixed quadrature rule for the spectral integrals of a road
 ///
@@ -47,9 +47,9 @@ pub const MAX_LEVEL: u32 = 5;
 /// ```
 ///
 /// (the integral of [`ride_rms`]): composite 8-point Gauss-Legendre on
-/// panels from 0.1 mHz to 1 kHz, of `2^-level` in `ln f` below 0.1 Hz and
-/// above 40 Hz, of `0.16·2^-level` in `ln f` but at most `2^-level / τ_max`
-/// Hz (so that the delays' ripple `cos(2πf τ)` is resolved) in between.
+/// panels from 0.1 mHz to 1 kHz, of `4·2^-level` in `ln f` below 0.1 Hz
+/// and above 40 Hz, of `0.64·2^-level` in `ln f` but at most
+/// `4·2^-level / τ_max` Hz (so that the delays' ripple `cos(2πf τ)` is resolved) in between.
 /// Its [`nodes`](Self::nodes) carry `w_k G(f_k)` and the input combination
 /// `e^{-j2πf_k τ_i}` on each wheel's input, ready for
 /// [`spectral_gradients`]; [`weights`](Self::weights) gives the
@@ -94,8 +94,8 @@ pub struct SpectralRule {
 }
 
 impl SpectralRule {
-    /// The rule of `level` (0: coarsest, about 430 nodes for two wheels
-    /// 0.25 s apart; each level doubles the nodes) for `road` under
+    /// The rule of `level` (0: coarsest, 104 nodes for two wheels 0.24 s
+    /// apart; each level about doubles the nodes) for `road` under
     /// `model`'s displacement inputs.
     ///
     /// # Errors
