@@ -122,7 +122,8 @@ impl ComplexLu {
                 if l.re == 0.0 && l.im == 0.0 {
                     continue; // the sparse rows of a lumped model
                 }
-                self.scales[i] = self.scales[i].max(l.norm() * self.scales[k]);
+                // |re| + |im| bounds |l| within a factor sqrt 2, without hypot
+                self.scales[i] = self.scales[i].max((l.re.abs() + l.im.abs()) * self.scales[k]);
                 let (upper, lower) = a.split_at_mut(i * n);
                 let row_k = &upper[k * n + k + 1..k * n + n];
                 for (target, u) in lower[k + 1..n].iter_mut().zip(row_k) {
