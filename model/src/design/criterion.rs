@@ -9,6 +9,15 @@ use crate::{Error, Result, SecondOrderModel};
 /// A criterion's value at one design and its gradient with respect to the
 /// varied parameters (in the user's units: `∂value/∂p_j`, in the order the
 /// parameters were given).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::design::Evaluation;
+/// let e = Evaluation { value: 0.5, gradient: vec![-1e-5, 2e-4] };
+/// assert_eq!(e.gradient.len(), 2);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
     /// The value (an r.m.s., a frequency, a mass...).
@@ -106,6 +115,16 @@ pub trait Criterion<M: SecondOrderModel> {
 
 /// Default relative tolerance of a [`RideRms`]'s quadrature rule against
 /// [`ride_rms`](crate::comfort::ride_rms), at the start and at the optimum.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::design::{RideRms, RIDE_TOLERANCE};
+/// use lumped_model::road::{Iso8608, RoadInput};
+/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("w", 0.0);
+/// assert_eq!(RideRms::new(&road, "x").rule_tolerance(), RIDE_TOLERANCE);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub const RIDE_TOLERANCE: f64 = 1e-6;
 
 /// The r.m.s. of a model's output under a stationary random road,
@@ -142,6 +161,18 @@ pub struct RideRms {
 
 impl RideRms {
     /// The unweighted r.m.s. of `output` under `road` (copied).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let r = RideRms::new(&road, "acc");
+    /// assert_eq!((r.output(), r.weighting(), r.limit_value()), ("acc", None, None));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn new(road: &RoadInput, output: &str) -> Self {
         Self {
             road: road.clone(),
@@ -155,49 +186,155 @@ impl RideRms {
 
     /// Frequency weighted by `weighting` (ISO 2631-1 `Wk` for vertical
     /// whole-body vibration).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").weighted(Weighting::Wk).weighting(), Some(Weighting::Wk));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn weighted(mut self, weighting: Weighting) -> Self {
         self.weighting = Some(weighting);
         self
     }
 
     /// A constraint: the r.m.s. at most `limit` (the output's unit).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "travel").at_most(0.01).limit_value(), Some(0.01));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn at_most(mut self, limit: f64) -> Self {
         self.limit = Some(limit);
         self
     }
 
     /// The relative tolerance of the quadrature rule against `ride_rms`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").tolerance(1e-8).rule_tolerance(), 1e-8);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
         self
     }
 
     /// The output.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").output(), "acc");
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn output(&self) -> &str {
         &self.output
     }
 
     /// The weighting.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").weighting(), None);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn weighting(&self) -> Option<Weighting> {
         self.weighting
     }
 
     /// The limit, for a constraint.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").limit_value(), None);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn limit_value(&self) -> Option<f64> {
         self.limit
     }
 
     /// The road.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").road(), &road);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn road(&self) -> &RoadInput {
         &self.road
     }
 
     /// The relative tolerance of the rule.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// assert_eq!(RideRms::new(&road, "acc").rule_tolerance(), 1e-6);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn rule_tolerance(&self) -> f64 {
         self.tolerance
     }
 
     /// The quadrature rule, once prepared.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::RideRms;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// use lumped_model::design::Criterion;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let mut r = RideRms::new(&road, "acc").weighted(Weighting::Wk);
+    /// assert!(r.rule().is_none());
+    /// r.prepare(&Body::default(), &["k"])?; // as a Problem does at the start
+    /// assert!(r.rule().is_some_and(|rule| rule.len() > 50));
+    /// let e = r.evaluate(&Body::default(), &["k"])?;
+    /// assert!(e.value > 0.0 && e.gradient[0] > 0.0); // stiffer, harsher
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn rule(&self) -> Option<&SpectralRule> {
         self.rule.as_ref()
     }
@@ -298,7 +435,12 @@ impl<M: SecondOrderModel> Criterion<M> for RideRms {
         if level > crate::sensitivity::MAX_LEVEL {
             return Ok((e, false));
         }
-        self.rule = Some(SpectralRule::new(model, &self.road, level)?);
+        self.rule = Some(SpectralRule::with_band(
+            model,
+            &self.road,
+            level,
+            rule.band(),
+        )?);
         Ok((e, true))
     }
 

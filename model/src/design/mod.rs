@@ -54,23 +54,31 @@
 //!
 //! # Examples
 //!
+//! A body on a spring and a damper over a class-C road at 20 m/s (`Body`
+//! is a hand-written model with the parameters `k` and `c`; a model
+//! declared with `lumped::model!` has the same methods generated): the
+//! spring and damper that minimise the Wk-weighted r.m.s. acceleration
+//! with the r.m.s. spring travel at most 1 cm.
+//!
 //! ```
 //! use lumped_model::comfort::Weighting;
-//! use lumped_model::design::{Problem, RideRms};
+//! use lumped_model::design::{Problem, RideRms, Side};
 //! use lumped_model::road::{Iso8608, RoadInput};
-//! use lumped_model::{OutputMap, SecondOrderSystem};
-//! use nalgebra::DMatrix;
+//! # use lumped_model::design::doc_support::Body;
 //!
-//! // hand-built systems have no named parameter: `vary` needs a model! model
-//! let one = |v| DMatrix::from_element(1, 1, v);
-//! let sys = SecondOrderSystem::new(one(1.0), one(0.1), one(1.0))?;
-//! let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
-//! let err = Problem::new(sys)
-//!     .vary("k", 1.0, 10.0)
-//!     .minimise(RideRms::new(&road, "x").weighted(Weighting::Wk))
-//!     .solve()
-//!     .unwrap_err();
-//! assert!(matches!(err, lumped_model::Error::UnknownName { kind: "parameter", .. }));
+//! let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+//! let optimum = Problem::new(Body::default())
+//!     .vary("k", 5_000.0, 100_000.0)
+//!     .vary("c", 100.0, 10_000.0)
+//!     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
+//!     .subject_to(RideRms::new(&road, "travel").at_most(0.01))
+//!     .solve()?;
+//! // the softest spring, and the damping that holds the travel at 1 cm
+//! assert_eq!(optimum.bounds()[0].active, Some(Side::Lower));
+//! assert!((optimum.value("c")? - 2021.29).abs() < 0.01);
+//! let travel = &optimum.constraints()[0];
+//! assert!(travel.active && (travel.value - 0.01).abs() < 1e-9);
+//! assert!(optimum.kkt_residual() <= 1e-9);
 //! # Ok::<(), lumped_model::Error>(())
 //! ```
 //!
@@ -78,6 +86,8 @@
 //! models declared with `model!`.
 
 mod criterion;
+#[doc(hidden)]
+pub mod doc_support;
 mod sqp;
 
 use std::fmt;
@@ -89,14 +99,48 @@ use crate::{Error, Result, SecondOrderModel};
 use criterion::ride_values;
 
 /// Default KKT tolerance of [`Problem::solve`] (scaled problem).
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// assert!(optimum.kkt_residual() <= lumped_model::design::DEFAULT_TOLERANCE);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Constraint values within this of the limit (relative) and parameters
 /// within this of a bound (in `ln p`) count as active.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// assert!((optimum.bounds()[0].value / 5_000.0).ln() <= lumped_model::design::ACTIVE_TOLERANCE);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub const ACTIVE_TOLERANCE: f64 = 1e-7;
 /// Most SQP iterations of one solve.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// assert!(optimum.iterations() <= lumped_model::design::MAX_ITERATIONS);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub const MAX_ITERATIONS: usize = 200;
 
 /// What is wrong with a design problem.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::design::DesignError;
+/// let e = DesignError::Infeasible { constraint: "ride_rms(travel)".into(), limit: 1e-4, best: 7e-4 };
+/// assert_eq!(e.to_string(), "infeasible: constraint ride_rms(travel) <= 0.0001 cannot hold inside the bounds (best 0.0007)");
+/// assert!(matches!(lumped_model::Error::from(e), lumped_model::Error::Design(_)));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum DesignError {
@@ -267,7 +311,13 @@ struct Varied {
 ///
 /// # Examples
 ///
-/// See the [module documentation](self); `examples/ride.rs` of `lumped`.
+/// ```
+/// # use lumped_model::design::doc_support::Body;
+/// use lumped_model::design::{DesignError, Problem};
+/// let err = Problem::new(Body::default()).vary("k", 5e3, 1e5).solve().unwrap_err();
+/// assert_eq!(err, DesignError::NoObjective.into());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub struct Problem<M: SecondOrderModel> {
     model: M,
     varied: Vec<Varied>,
@@ -326,7 +376,20 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     ///
     /// # Examples
     ///
-    /// See [`Problem::new`].
+    /// ```
+    /// # use lumped_model::design::doc_support::Body;
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::{DesignError, Problem, RideRms};
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let err = Problem::new(Body::default())
+    ///     .vary("k", 100_000.0, 5_000.0) // inverted
+    ///     .minimise(RideRms::new(&road, "acc"))
+    ///     .solve()
+    ///     .unwrap_err();
+    /// assert!(matches!(err, lumped_model::Error::Design(DesignError::Bounds { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn vary(mut self, name: &str, lower: f64, upper: f64) -> Self {
         self.varied.push(Varied {
             name: name.to_owned(),
@@ -340,7 +403,20 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     ///
     /// # Examples
     ///
-    /// See [`Problem::new`].
+    /// ```
+    /// # use lumped_model::design::doc_support::Body;
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::{DesignError, Problem, RideRms};
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let err = Problem::new(Body::default())
+    ///     .vary("k", 5_000.0, 100_000.0)
+    ///     .minimise(RideRms::new(&road, "travel").at_most(0.01)) // a constraint
+    ///     .solve()
+    ///     .unwrap_err();
+    /// assert!(matches!(err, lumped_model::Error::Design(DesignError::ObjectiveWithLimit { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn minimise(mut self, objective: impl Criterion<M> + 'static) -> Self {
         self.objective = Some(Box::new(objective));
         self
@@ -350,7 +426,21 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     ///
     /// # Examples
     ///
-    /// See [`Problem::new`].
+    /// ```
+    /// # use lumped_model::design::doc_support::Body;
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::{DesignError, Problem, RideRms};
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let err = Problem::new(Body::default())
+    ///     .vary("k", 5_000.0, 100_000.0)
+    ///     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
+    ///     .subject_to(RideRms::new(&road, "travel")) // no limit
+    ///     .solve()
+    ///     .unwrap_err();
+    /// assert!(matches!(err, lumped_model::Error::Design(DesignError::NoLimit { .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn subject_to(mut self, constraint: impl Criterion<M> + 'static) -> Self {
         self.constraints.push(Box::new(constraint));
         self
@@ -360,7 +450,20 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     ///
     /// # Examples
     ///
-    /// See [`Problem::new`].
+    /// ```
+    /// # use lumped_model::design::doc_support::Body;
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::{DesignError, Problem, RideRms};
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let optimum = Problem::new(Body::default())
+    ///     .vary("c", 100.0, 10_000.0)
+    ///     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
+    ///     .tolerance(1e-6)
+    ///     .solve()?;
+    /// assert!(optimum.kkt_residual() <= 1e-6);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
         self
@@ -452,7 +555,22 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     ///
     /// # Examples
     ///
-    /// See [`Problem::new`] and the [module documentation](self).
+    /// ```
+    /// # use lumped_model::design::doc_support::Body;
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::design::{DesignError, Problem, RideRms};
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let optimum = Problem::new(Body::default())
+    ///     .vary("k", 5_000.0, 100_000.0)
+    ///     .vary("c", 100.0, 10_000.0)
+    ///     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
+    ///     .subject_to(RideRms::new(&road, "travel").at_most(0.01))
+    ///     .solve()?;
+    /// assert_eq!(optimum.active_constraints().count(), 1);
+    /// assert!(optimum.kkt_residual() <= 1e-9);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn solve(self) -> Result<Optimum<M>> {
         let (x0, lower, upper) = self.checked()?;
         let Problem {
@@ -698,7 +816,12 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
                 refine |= e > r.rule_tolerance();
             }
             if refine && g.rule.level() < crate::sensitivity::MAX_LEVEL {
-                g.rule = SpectralRule::new(model, g.rule.road(), g.rule.level() + 1)?;
+                g.rule = SpectralRule::with_band(
+                    model,
+                    g.rule.road(),
+                    g.rule.level() + 1,
+                    g.rule.band(),
+                )?;
                 let rule = &g.rule;
                 g.weights = g
                     .members
@@ -848,6 +971,16 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
 }
 
 /// Which bound of a parameter.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// use lumped_model::design::Side;
+/// assert_eq!(optimum.bounds()[0].active, Some(Side::Lower));
+/// assert_eq!(optimum.bounds()[1].active, None);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
     /// The lower bound.
@@ -857,6 +990,16 @@ pub enum Side {
 }
 
 /// A varied parameter at the optimum.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// let c = &optimum.bounds()[1];
+/// assert_eq!((c.parameter.as_str(), c.lower, c.upper), ("c", 100.0, 10_000.0));
+/// assert_eq!(c.multiplier, 0.0_f64.max(c.multiplier)); // non-negative
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundState {
     /// The parameter.
@@ -875,6 +1018,15 @@ pub struct BoundState {
 }
 
 /// A constraint at the optimum.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// let travel = &optimum.constraints()[0];
+/// assert_eq!(travel.limit, 0.01);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConstraintState {
     /// The constraint's name ([`Criterion::name`]).
@@ -891,6 +1043,14 @@ pub struct ConstraintState {
 }
 
 /// The solution of a [`Problem`].
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// println!("k = {} N/m, a_w = {} m/s²", optimum.value("k")?, optimum.objective());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Optimum<M> {
     model: M,
@@ -913,6 +1073,15 @@ impl<M> Optimum<M> {
     ///
     /// [`Error::UnknownName`] (`kind: "varied parameter"`) for a parameter
     /// that was not varied.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert!((optimum.value("k")? / 5_000.0 - 1.0).abs() < 1e-9); // on its lower bound
+    /// assert!(optimum.value("m").is_err()); // not varied
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn value(&self, name: &str) -> Result<f64> {
         self.parameters
             .iter()
@@ -926,6 +1095,15 @@ impl<M> Optimum<M> {
     }
 
     /// The varied parameters' names and optimal values, in the order varied.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// let names: Vec<&str> = optimum.values().map(|(name, _)| name).collect();
+    /// assert_eq!(names, ["k", "c"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn values(&self) -> impl Iterator<Item = (&str, f64)> {
         self.parameters
             .iter()
@@ -934,57 +1112,156 @@ impl<M> Optimum<M> {
     }
 
     /// The objective at the optimum (its own unit).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// // the Wk-weighted r.m.s. acceleration (m/s²) with the travel at its limit
+    /// assert!((optimum.objective() - 1.0399).abs() < 1e-4);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn objective(&self) -> f64 {
         self.objective
     }
 
     /// The objective at the start.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// // the start travels more than 1 cm: meeting the limit costs comfort
+    /// assert!(optimum.start_objective() < optimum.objective());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn start_objective(&self) -> f64 {
         self.start_objective
     }
 
     /// The model with the optimal parameters.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert_eq!(optimum.model().c.to_bits(), optimum.value("c")?.to_bits());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn model(&self) -> &M {
         &self.model
     }
 
     /// The model with the optimal parameters, by value.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// let body = optimum.into_model();
+    /// assert!(body.c > 100.0 && body.c < 10_000.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn into_model(self) -> M {
         self.model
     }
 
     /// The KKT residual of the scaled problem at the optimum (see the
     /// [module documentation](self)).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert!(optimum.kkt_residual() <= lumped_model::design::DEFAULT_TOLERANCE);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn kkt_residual(&self) -> f64 {
         self.kkt_residual
     }
 
     /// Every varied parameter: value, bounds, active bound and multiplier.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// use lumped_model::design::Side;
+    /// let k = &optimum.bounds()[0];
+    /// assert_eq!((k.parameter.as_str(), k.active), ("k", Some(Side::Lower)));
+    /// assert!(k.multiplier > 0.0); // a softer spring would be more comfortable
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn bounds(&self) -> &[BoundState] {
         &self.bounds
     }
 
     /// The parameters on a bound.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// let on: Vec<&str> = optimum.active_bounds().map(|b| b.parameter.as_str()).collect();
+    /// assert_eq!(on, ["k"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn active_bounds(&self) -> impl Iterator<Item = &BoundState> {
         self.bounds.iter().filter(|b| b.active.is_some())
     }
 
     /// Every constraint: value, limit, whether active, multiplier.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// let travel = &optimum.constraints()[0];
+    /// assert_eq!(travel.name, "ride_rms(travel)");
+    /// assert!((travel.value - 0.01).abs() < 1e-9 && travel.active);
+    /// // (m/s²) of a_w per metre of r.m.s. travel allowed
+    /// assert!(travel.multiplier > 100.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn constraints(&self) -> &[ConstraintState] {
         &self.constraints
     }
 
     /// The constraints that hold with equality.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert_eq!(optimum.active_constraints().count(), 1);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn active_constraints(&self) -> impl Iterator<Item = &ConstraintState> {
         self.constraints.iter().filter(|c| c.active)
     }
 
     /// SQP iterations (over every solve).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert!(optimum.iterations() < 20);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn iterations(&self) -> usize {
         self.iterations
     }
 
     /// Evaluations of the criteria with their gradients.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert!(optimum.evaluations() < 30);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn evaluations(&self) -> usize {
         self.evaluations
     }
@@ -992,6 +1269,14 @@ impl<M> Optimum<M> {
     /// The largest relative difference, at the optimum, between a
     /// criterion's value as optimised and its reference (a [`RideRms`]'s
     /// rule against the adaptive `ride_rms`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert!(optimum.quadrature_error() <= lumped_model::design::RIDE_TOLERANCE);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn quadrature_error(&self) -> f64 {
         self.quadrature_error
     }

@@ -38,6 +38,17 @@ const HIGH: f64 = 40.0;
 const LOG_STEPS: (f64, f64, f64) = (4.0, 0.64, 4.0);
 const DELAY_STEP: f64 = 4.0;
 /// Finest level [`SpectralRule::for_ride`] tries.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::road::{Iso8608, RoadInput};
+/// use lumped_model::sensitivity::{MAX_LEVEL, SpectralRule};
+/// # use lumped_model::design::doc_support::Body;
+/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+/// assert!(SpectralRule::new(&Body::default(), &road, MAX_LEVEL + 1).is_err());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 pub const MAX_LEVEL: u32 = 7;
 
 /// A fixed quadrature rule for the spectral integrals of a road
@@ -90,6 +101,7 @@ pub const MAX_LEVEL: u32 = 7;
 pub struct SpectralRule {
     nodes: Vec<SpectralNode>,
     level: u32,
+    band: (f64, f64),
     road: RoadInput,
 }
 
@@ -127,6 +139,49 @@ impl SpectralRule {
         road: &RoadInput,
         level: u32,
     ) -> Result<Self> {
+        Self::with_band(model, road, level, BAND)
+    }
+
+    /// The rule of `level` on the band `band` (Hz, `0 < low < 0.1`,
+    /// `40 < high`) instead of 0.1 mHz to 1 kHz: for outputs whose spectra
+    /// reach further (a travel under a road whose PSD falls as `f⁻²` only).
+    ///
+    /// # Errors
+    ///
+    /// As [`new`](Self::new), and [`Error::InvalidArgument`] for a band
+    /// outside those limits.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// use lumped_model::SecondOrderSystem;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let one = |v| DMatrix::from_element(1, 1, v);
+    /// let car = SecondOrderSystem::new(one(400.0), one(1500.0), one(20_000.0))?
+    ///     .with_displacement_inputs(["road"], one(-20_000.0), one(-1500.0))?;
+    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+    /// let wide = SpectralRule::with_band(&car, &road, 0, (1e-6, 1e5))?;
+    /// assert_eq!(wide.band(), (1e-6, 1e5));
+    /// assert!(wide.len() > SpectralRule::new(&car, &road, 0)?.len());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_band<M: SecondOrderModel + ?Sized>(
+        model: &M,
+        road: &RoadInput,
+        level: u32,
+        band: (f64, f64),
+    ) -> Result<Self> {
+        if !(band.0 > 0.0 && band.0 < LOW && band.1 > HIGH && band.1.is_finite()) {
+            return Err(Error::InvalidArgument {
+                name: "band",
+                reason: format!(
+                    "must be 0 < low < {LOW} Hz and {HIGH} Hz < high < inf, got {band:?}"
+                ),
+            });
+        }
         if level > MAX_LEVEL {
             return Err(Error::InvalidArgument {
                 name: "level",
@@ -166,14 +221,14 @@ impl SpectralRule {
             f64::INFINITY
         };
         let mut nodes = Vec::new();
-        let mut a = BAND.0;
-        while a < BAND.1 {
+        let mut a = band.0;
+        while a < band.1 {
             let b = if a < LOW {
                 (a * steps.0.exp()).min(LOW)
             } else if a < HIGH {
                 (a + (a * steps.1.exp_m1()).min(max_width)).min(HIGH)
             } else {
-                (a * steps.2.exp()).min(BAND.1)
+                (a * steps.2.exp()).min(band.1)
             };
             let (mid, half) = ((a + b) / 2.0, (b - a) / 2.0);
             for (x, w) in GL_X.iter().zip(&GL_W) {
@@ -195,6 +250,7 @@ impl SpectralRule {
         Ok(Self {
             nodes,
             level,
+            band,
             road: road.clone(),
         })
     }
@@ -235,9 +291,10 @@ impl SpectralRule {
             .iter()
             .map(|(o, w)| ride_rms(model, road, o, *w))
             .collect::<Result<Vec<_>>>()?;
+        let band = Self::band_for(model, road, outputs, &exact, tolerance)?;
         let mut worst = f64::INFINITY;
         for level in 0..=MAX_LEVEL {
-            let rule = Self::new(model, road, level)?;
+            let rule = Self::with_band(model, road, level, band)?;
             worst = rule.worst(model, outputs, &exact)?;
             if worst <= tolerance {
                 return Ok(rule);
@@ -248,6 +305,58 @@ impl SpectralRule {
             iterations: MAX_LEVEL as usize + 1,
             residual: worst,
         })
+    }
+
+    /// The band whose tails hold less than `tolerance / 4` of each
+    /// output's variance: from 0.1 mHz to 1 kHz, extended by two decades
+    /// at a time (up to 0.1 µHz and 10 MHz, as `ride_rms`) while
+    /// `f S(f)` at an end (the tail of a spectrum falling as `f⁻²`) is above
+    /// that share.
+    fn band_for<M: SecondOrderModel + ?Sized>(
+        model: &M,
+        road: &RoadInput,
+        outputs: &[(&str, Option<Weighting>)],
+        exact: &[f64],
+        tolerance: f64,
+    ) -> Result<(f64, f64)> {
+        let names = model.displacement_input_names();
+        let n_inputs = names.len() + model.force_input_names().len();
+        let tail = |f: f64| -> Result<f64> {
+            let omega = 2.0 * PI * f;
+            let mut inputs = DVector::from_element(n_inputs, Complex::new(0.0, 0.0));
+            for wheel in road.wheels() {
+                if let Some(i) = names.iter().position(|n| *n == wheel.input) {
+                    inputs[i] += Complex::from_polar(1.0, -omega * wheel.delay);
+                }
+            }
+            let node = [SpectralNode {
+                omega,
+                weight: f * road.temporal_psd(f)?,
+                inputs,
+            }];
+            let mut worst: f64 = 0.0;
+            for ((name, w), e) in outputs.iter().zip(exact) {
+                let shaping = w.map(|w| vec![w.response(f).norm_sqr()]);
+                let out = [SpectralOutput {
+                    name,
+                    weights: shaping.as_deref(),
+                }];
+                let v = spectral_gradients(model, &out, &node, &[])?;
+                let variance = e * e;
+                if variance > 0.0 {
+                    worst = worst.max(v.first().map_or(0.0, |v| v.value()) / variance);
+                }
+            }
+            Ok(worst)
+        };
+        let (mut lo, mut hi) = BAND;
+        while lo > 1.01e-7 && tail(lo)? > tolerance / 4.0 {
+            lo /= 100.0;
+        }
+        while hi < 0.99e7 && tail(hi)? > tolerance / 4.0 {
+            hi *= 100.0;
+        }
+        Ok((lo, hi))
     }
 
     fn worst<M: SecondOrderModel + ?Sized>(
@@ -275,32 +384,130 @@ impl SpectralRule {
     }
 
     /// The nodes, for [`spectral_gradients`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert!(rule.nodes().iter().all(|n| n.omega > 0.0 && n.weight > 0.0));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn nodes(&self) -> &[SpectralNode] {
         &self.nodes
     }
 
     /// The number of nodes.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert_eq!(rule.len(), rule.nodes().len());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
     /// Whether the rule has no node (never: a rule covers its band).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert!(!rule.is_empty());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
 
     /// The level (0: coarsest; each level halves the panels).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert_eq!(rule.level(), 1);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn level(&self) -> u32 {
         self.level
     }
 
+    /// The band (Hz).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert_eq!(rule.band(), (1e-4, 1e3));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn band(&self) -> (f64, f64) {
+        self.band
+    }
+
     /// The road the rule integrates.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert_eq!(rule.road(), &road);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn road(&self) -> &RoadInput {
         &self.road
     }
 
     /// `|W(j2πf_k)|²` at each node for `weighting`, as the `weights` of a
     /// [`SpectralOutput`] (`None` for `None`: the nodes' weights alone).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// let wk = rule.weights(Some(Weighting::Wk)).unwrap();
+    /// assert_eq!(wk.len(), rule.len());
+    /// assert!(rule.weights(None).is_none());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn weights(&self, weighting: Option<Weighting>) -> Option<Vec<f64>> {
         weighting.map(|w| {
             self.nodes
@@ -315,6 +522,20 @@ impl SpectralRule {
     /// # Errors
     ///
     /// As [`spectral_gradients`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// let a = rule.rms(&Body::default(), "acc", Some(Weighting::Wk))?;
+    /// assert!(a > 0.1 && a < 10.0);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn rms<M: SecondOrderModel + ?Sized>(
         &self,
         model: &M,
@@ -336,6 +557,19 @@ impl SpectralRule {
     /// # Errors
     ///
     /// As [`rms`](Self::rms) and [`ride_rms`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::Weighting;
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// use lumped_model::sensitivity::SpectralRule;
+    /// # use lumped_model::design::doc_support::Body;
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
+    /// assert!(rule.relative_error(&Body::default(), "acc", Some(Weighting::Wk))? < 1e-4);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn relative_error<M: SecondOrderModel + ?Sized>(
         &self,
         model: &M,
