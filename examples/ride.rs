@@ -1,7 +1,7 @@
 //! Seat design on a 7-DoF truck: the seat suspension's stiffness and
 //! damping that minimise the ISO 2631-1 Wk-weighted r.m.s. acceleration at
 //! the seat surface on an ISO 8608 class-D road at 12 m/s, with the r.m.s.
-//! seat travel at most 15 mm.
+//! seat travel at most 10 mm.
 use std::time::Instant;
 
 use lumped::comfort::Weighting;
@@ -27,15 +27,13 @@ lumped::model! {
             seat: spring_damper(ks, cs) between zs, zc;
             spring_damper(kd, cd) between zd, zs;
         }
-        outputs { seat_acc: acc(zs), driver_acc: acc(zd), seat_travel: deflection(seat) }
+        outputs { seat_acc: acc(zs), seat_travel: deflection(seat) }
     }
 }
 
 fn main() -> Result<(), lumped::Error> {
-    let speed = 12.0;
-    let road = RoadInput::iso8608(Iso8608::D, speed)
-        .wheel("front", 0.0)
-        .wheel("rear", 2.9 / speed);
+    let road = RoadInput::iso8608(Iso8608::D, 12.0).wheel("front", 0.0);
+    let road = road.wheel("rear", 2.9 / 12.0);
     let start = Instant::now();
     let optimum = Problem::new(Truck::DEFAULT)
         .vary("ks", 5_000.0, 150_000.0)
@@ -43,31 +41,19 @@ fn main() -> Result<(), lumped::Error> {
         .minimise(RideRms::new(&road, "seat_acc").weighted(Weighting::Wk))
         .subject_to(RideRms::new(&road, "seat_travel").at_most(0.010))
         .solve()?;
-    let time = start.elapsed();
-    println!(
-        "a_w at the seat: {:.4} -> {:.4} m/s^2",
-        optimum.start_objective(),
-        optimum.objective()
-    );
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let (a0, a) = (optimum.start_objective(), optimum.objective());
+    println!("a_w {a0:.4} -> {a:.4} m/s^2 in {ms:.1} ms");
     for b in optimum.bounds() {
-        println!(
-            "  {} = {:.6e} (bounds {:e} .. {:e}, on {:?}, multiplier {:.3e})",
-            b.parameter, b.value, b.lower, b.upper, b.active, b.multiplier
-        );
+        let (p, v, on, m) = (&b.parameter, b.value, b.active, b.multiplier);
+        println!("{p} = {v:.2} (bound {on:?}, multiplier {m:.2e})");
     }
     for c in optimum.constraints() {
-        println!(
-            "  {} = {:.6e} <= {:e} (active {}, multiplier {:.3e})",
-            c.name, c.value, c.limit, c.active, c.multiplier
-        );
+        let (name, v, on, m) = (&c.name, c.value, c.active, c.multiplier);
+        println!("{name} = {v:.5} m (active {on}, multiplier {m:.3})");
     }
-    println!(
-        "KKT residual {:.1e}, {} iterations, {} evaluations, quadrature vs ride_rms {:.1e}, {:.1} ms",
-        optimum.kkt_residual(),
-        optimum.iterations(),
-        optimum.evaluations(),
-        optimum.quadrature_error(),
-        time.as_secs_f64() * 1e3
-    );
+    let (kkt, n) = (optimum.kkt_residual(), optimum.evaluations());
+    let q = optimum.quadrature_error();
+    println!("KKT residual {kkt:.1e}, {n} evaluations, rule vs ride_rms {q:.1e}");
     Ok(())
 }
