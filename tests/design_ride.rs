@@ -23,15 +23,18 @@ lumped::model! {
         dofs { y: mass(mb), theta: inertia(jb), yf: mass(mwf), yr: mass(mwr), zc: mass(mc), zs: mass(ms), zd: mass(md) }
         inputs { front: displacement, rear: displacement }
         elements {
-            spring_damper(kf, cf) between y - a*theta, yf;
-            spring_damper(kr, cr) between y + b*theta, yr;
+            front_suspension: spring_damper(kf, cf) between y - a*theta, yf;
+            rear_suspension: spring_damper(kr, cr) between y + b*theta, yr;
             spring_damper(ktf, ctf) between yf, front;
             spring_damper(ktr, ctr) between yr, rear;
             spring_damper(kc, cc) between zc, y - e*theta;
             seat: spring_damper(ks, cs) between zs, zc;
             spring_damper(kd, cd) between zd, zs;
         }
-        outputs { seat_acc: acc(zs), driver_acc: acc(zd), seat_travel: deflection(seat) }
+        outputs {
+            seat_acc: acc(zs), driver_acc: acc(zd), seat_travel: deflection(seat),
+            front_travel: deflection(front_suspension), rear_travel: deflection(rear_suspension),
+        }
     }
 }
 
@@ -402,4 +405,73 @@ fn bad_requests_are_typed_errors() {
             ..
         })
     ));
+}
+
+#[test]
+fn ten_parameters_and_three_constraints() {
+    let names = ["kf", "cf", "kr", "cr", "kc", "cc", "ks", "cs", "kd", "cd"];
+    let mut problem = Problem::new(Truck::DEFAULT);
+    for name in names {
+        let v = Truck::DEFAULT.parameter(name).unwrap();
+        problem = problem.vary(name, v / 4.0, v * 4.0);
+    }
+    let road = road();
+    let o = problem
+        .minimise(RideRms::new(&road, "driver_acc").weighted(Weighting::Wk))
+        .subject_to(travel(0.008))
+        .subject_to(RideRms::new(&road, "front_travel").at_most(0.012))
+        .subject_to(RideRms::new(&road, "rear_travel").at_most(0.012))
+        .solve()
+        .unwrap();
+    println!(
+        "{:?}\na_w {} -> {}, {} iterations, {} evaluations, KKT {:e}\n{:?}",
+        o.values().collect::<Vec<_>>(),
+        o.start_objective(),
+        o.objective(),
+        o.iterations(),
+        o.evaluations(),
+        o.kkt_residual(),
+        o.constraints()
+    );
+    assert!(o.kkt_residual() <= 1e-9);
+    // a_w of the driver 1.185 -> 0.282 m/s^2: both suspension travels at
+    // their limits, the seat's inside its own
+    assert!(
+        relative(o.objective(), 0.282_382_45) < 1e-6,
+        "{}",
+        o.objective()
+    );
+    let active: Vec<&str> = o.active_constraints().map(|c| c.name.as_str()).collect();
+    assert_eq!(active, ["ride_rms(front_travel)", "ride_rms(rear_travel)"]);
+    assert!(o.evaluations() < 60, "{}", o.evaluations());
+    for c in o.constraints() {
+        assert!(c.value <= c.limit * (1.0 + 1e-9), "{c:?}");
+    }
+    // the driver's acceleration against central differences
+    let m = o.model();
+    let mu: Vec<(String, f64)> = o
+        .active_constraints()
+        .map(|c| (c.name.clone(), c.multiplier))
+        .collect();
+    for (j, name) in names.iter().enumerate() {
+        let p = m.parameter(name).unwrap();
+        let h = p * 1e-4;
+        let diff = |out: &str, w: Option<Weighting>| {
+            let up = ride_rms(&m.with_parameter(name, p + h).unwrap(), &road, out, w).unwrap();
+            let down = ride_rms(&m.with_parameter(name, p - h).unwrap(), &road, out, w).unwrap();
+            (up - down) / (2.0 * h)
+        };
+        let mut s = diff("driver_acc", Some(Weighting::Wk));
+        for (c, m) in &mu {
+            let out = c.trim_start_matches("ride_rms(").trim_end_matches(')');
+            s += m * diff(out, None);
+        }
+        let b = &o.bounds()[j];
+        s -= match b.active {
+            Some(Side::Lower) => b.multiplier,
+            Some(Side::Upper) => -b.multiplier,
+            None => 0.0,
+        };
+        assert!((s * p).abs() <= 1e-4 * o.objective(), "{name}: {s:e}");
+    }
 }
