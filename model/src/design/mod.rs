@@ -38,7 +38,9 @@
 //!   `max(|∇f + Σ λ_i ∇c_i + ν_u - ν_l|_∞, max c_i⁺, max |λ_i c_i|, max |ν_j (x_j - bound_j)|)`
 //!   of the scaled problem, with the multipliers of the last QP, is below
 //!   [`Problem::tolerance`] ([`DEFAULT_TOLERANCE`], `1e-9`: relative to the
-//!   objective at the start, per unit of `ln p`).
+//!   objective at the start, per unit of `ln p`), or, when the line search
+//!   finds no descent left at working precision, below
+//!   [`STALL_FACTOR`] times it; at most [`MAX_ITERATIONS`] iterations.
 //! * **Multipliers in the user's units.** For a constraint active at the
 //!   optimum, [`ConstraintState::multiplier`] is `-dF*/dL_i = λ_i F(p₀)/L_i`:
 //!   how much the objective would fall per unit of limit gained (m/s² per
@@ -119,6 +121,17 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
 pub const ACTIVE_TOLERANCE: f64 = 1e-7;
+/// A solve whose line search finds no descent left (the merit function
+/// flat to working precision) ends with its point when the KKT residual is
+/// within this factor of the tolerance ([`Optimum::kkt_residual`] says
+/// how close), and with [`DesignError::NoConvergence`] otherwise.
+///
+/// # Examples
+///
+/// ```
+/// assert_eq!(lumped_model::design::STALL_FACTOR, 1e3);
+/// ```
+pub const STALL_FACTOR: f64 = 1e3;
 /// Most SQP iterations of one solve.
 ///
 /// # Examples
@@ -618,11 +631,16 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
                     if s.point.c.iter().any(|c| *c > 1e-6) {
                         return Err(engine.infeasible(&s, &lower, &upper));
                     }
-                    return Err(DesignError::NoConvergence {
-                        iterations,
-                        kkt_residual: s.kkt,
+                    // no descent left at working precision, within
+                    // STALL_FACTOR of the tolerance: the optimum, its
+                    // residual reported
+                    if s.kkt.is_nan() || s.kkt > STALL_FACTOR * tolerance {
+                        return Err(DesignError::NoConvergence {
+                            iterations,
+                            kkt_residual: s.kkt,
+                        }
+                        .into());
                     }
-                    .into());
                 }
             }
             x.clone_from(&s.point.x);
