@@ -823,11 +823,25 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
         let mut refined = false;
         for g in &mut self.groups {
             let mut refine = false;
-            for &k in &g.members {
+            // the rule's values of the whole group on one factorization per node
+            let outputs: Vec<(&str, Option<&[f64]>)> = g
+                .members
+                .iter()
+                .zip(&g.weights)
+                .filter_map(|(&k, w)| {
+                    self.criteria[k]
+                        .as_ride_rms()
+                        .map(|o| (o.output(), w.as_deref()))
+                })
+                .collect();
+            let values = ride_values(model, &g.rule, &outputs, &[])?;
+            for (&k, v) in g.members.iter().zip(&values) {
                 let Some(r) = self.criteria[k].as_ride_rms() else {
                     continue;
                 };
-                let e = g.rule.relative_error(model, r.output(), r.weighting())?;
+                let exact =
+                    crate::comfort::ride_rms(model, g.rule.road(), r.output(), r.weighting())?;
+                let e = (v.value / exact - 1.0).abs();
                 if e > worst.1 {
                     worst = (k, e);
                 }

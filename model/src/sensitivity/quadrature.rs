@@ -334,20 +334,25 @@ impl SpectralRule {
                 weight: f * road.temporal_psd(f)?,
                 inputs,
             }];
-            let mut worst: f64 = 0.0;
-            for ((name, w), e) in outputs.iter().zip(exact) {
-                let shaping = w.map(|w| vec![w.response(f).norm_sqr()]);
-                let out = [SpectralOutput {
+            let shaping: Vec<Option<[f64; 1]>> = outputs
+                .iter()
+                .map(|(_, w)| w.map(|w| [w.response(f).norm_sqr()]))
+                .collect();
+            let out: Vec<SpectralOutput<'_>> = outputs
+                .iter()
+                .zip(&shaping)
+                .map(|((name, _), w)| SpectralOutput {
                     name,
-                    weights: shaping.as_deref(),
-                }];
-                let v = spectral_gradients(model, &out, &node, &[])?;
-                let variance = e * e;
-                if variance > 0.0 {
-                    worst = worst.max(v.first().map_or(0.0, |v| v.value()) / variance);
-                }
-            }
-            Ok(worst)
+                    weights: w.as_ref().map(|w| &w[..]),
+                })
+                .collect();
+            let values = spectral_gradients(model, &out, &node, &[])?;
+            Ok(values
+                .iter()
+                .zip(exact)
+                .filter(|(_, e)| **e > 0.0)
+                .map(|(v, e)| v.value() / (e * e))
+                .fold(0.0, f64::max))
         };
         let (mut lo, mut hi) = BAND;
         while lo > 1.01e-7 && tail(lo)? > tolerance / 4.0 {
