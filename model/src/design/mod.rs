@@ -54,6 +54,15 @@
 //!   checked again ([`Optimum::quadrature_error`]) and, if above the
 //!   tolerance, refined and the problem solved again from there.
 //!
+//! * **Cost.** Sizes are small (a few to ~20 parameters): the QP is dense,
+//!   and the time is in the evaluations. On the 7-DoF truck of `lumped`'s
+//!   `tests/design_ride.rs` (seat stiffness and damping and cab-mount
+//!   damping, one travel limit) a solve takes 12 evaluations on a 208-node
+//!   rule and 4.3 ms of CPU in a release build, the rule's checks against
+//!   `ride_rms` included; scipy's SLSQP on the same nodes takes 55 ms with
+//!   finite-difference gradients, 11.5 ms with exact ones
+//!   (`tests/design_scipy.py`). No dependency beyond `nalgebra`.
+//!
 //! # Examples
 //!
 //! A body on a spring and a damper over a class-C road at 20 m/s (`Body`
