@@ -23,7 +23,7 @@ mod state_space;
 pub use error::{Error, Result};
 pub use linalg::expm::expm;
 pub use second_order::{
-    FixedSecondOrder, FixedStateSpace, ModelDerivative, OutputMap, SecondOrderModel,
+    EndStop, FixedSecondOrder, FixedStateSpace, ModelDerivative, OutputMap, SecondOrderModel,
     SecondOrderSystem,
 };
 pub use state_space::{

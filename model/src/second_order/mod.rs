@@ -21,11 +21,14 @@ mod derivative;
 mod fixed;
 mod realization;
 pub(crate) mod receptance;
+mod stop;
 mod system;
 
 pub use derivative::ModelDerivative;
 pub use fixed::{FixedSecondOrder, FixedStateSpace};
+pub use stop::EndStop;
 pub use system::SecondOrderSystem;
+pub(crate) use system::check_end_stops;
 
 use nalgebra::DMatrix;
 
@@ -451,6 +454,27 @@ pub trait SecondOrderModel {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     fn parameter_names(&self) -> Vec<&str> {
+        Vec::new()
+    }
+
+    /// The model's end-stops ([`EndStop`]): unilateral contacts beyond a
+    /// clearance, which [`simulate::piecewise`](crate::simulate::piecewise)
+    /// follows. The matrices of the model are those with every stop open;
+    /// models without stops (the default) return none.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{EndStop, SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
+    /// assert!(sys.end_stops().is_empty());
+    /// let stopped = sys.with_end_stops([EndStop::symmetric("stop", vec![1.0], vec![], 100.0, 0.0, 0.1)])?;
+    /// assert_eq!(stopped.end_stops()[0].name, "stop");
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    fn end_stops(&self) -> Vec<EndStop> {
         Vec::new()
     }
 

@@ -3,7 +3,7 @@
 use nalgebra::DMatrix;
 
 use super::checked;
-use crate::{OutputMap, Result, SecondOrderModel, check};
+use crate::{EndStop, Error, OutputMap, Result, SecondOrderModel, check};
 
 /// A second-order model `M q'' + C q' + K q = -Kw w - Cw w' + Fu u` held as
 /// plain matrices, for models built at run time (the `model!` macro builds
@@ -45,6 +45,8 @@ pub struct SecondOrderSystem {
     force_input_names: Vec<String>,
     /// Declared outputs; `None` means "the displacement of every coordinate".
     outputs: Option<(Vec<String>, OutputMap)>,
+    /// End-stops, open in the matrices above.
+    stops: Vec<EndStop>,
 }
 
 impl SecondOrderSystem {
@@ -88,6 +90,7 @@ impl SecondOrderSystem {
             displacement_input_names: Vec::new(),
             force_input_names: Vec::new(),
             outputs: None,
+            stops: Vec::new(),
         })
     }
 
@@ -262,6 +265,41 @@ impl SecondOrderSystem {
         Ok(self)
     }
 
+    /// Sets the end-stops ([`EndStop`]), replacing earlier ones; the
+    /// matrices stay those of the free regime. Declare the displacement
+    /// inputs first: each stop's `w` has one coefficient per input.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) (`"end_stops"`)
+    /// for a stop whose coefficients do not have `n` and `n_w` entries or are
+    /// not finite, whose `q` coefficients are all zero, whose stiffness is not
+    /// positive and finite, damping not non-negative and finite, or a
+    /// clearance negative or NaN or both infinite, and for a repeated name.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{EndStop, Error, SecondOrderModel, SecondOrderSystem};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
+    /// let bad = EndStop::symmetric("stop", vec![1.0], vec![], -1.0, 0.0, 0.1);
+    /// assert!(matches!(sys.clone().with_end_stops([bad]), Err(Error::InvalidArgument { name: "end_stops", .. })));
+    /// let good = EndStop::symmetric("stop", vec![1.0], vec![], 1.0e3, 2.0, 0.1);
+    /// assert_eq!(sys.with_end_stops([good])?.end_stops().len(), 1);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn with_end_stops<I>(mut self, stops: I) -> Result<Self>
+    where
+        I: IntoIterator<Item = EndStop>,
+    {
+        let stops: Vec<EndStop> = stops.into_iter().collect();
+        check_end_stops(&stops, self.n_coordinates(), self.kw.ncols())?;
+        self.stops = stops;
+        Ok(self)
+    }
+
     /// Number of coordinates `n`.
     ///
     /// ```
@@ -362,4 +400,67 @@ impl SecondOrderModel for SecondOrderSystem {
             None => self.coordinate_outputs(),
         }
     }
+    fn end_stops(&self) -> Vec<EndStop> {
+        self.stops.clone()
+    }
+}
+
+/// Checks end-stops against a model of `n` coordinates and `n_w`
+/// displacement inputs ([`SecondOrderSystem::with_end_stops`]).
+pub(crate) fn check_end_stops(stops: &[EndStop], n: usize, n_w: usize) -> Result<()> {
+    let fail = |stop: &EndStop, why: String| {
+        Err(Error::InvalidArgument {
+            name: "end_stops",
+            reason: format!("end-stop `{}`: {why}", stop.name),
+        })
+    };
+    for (i, stop) in stops.iter().enumerate() {
+        if stop.q.len() != n || stop.w.len() != n_w {
+            return fail(
+                stop,
+                format!(
+                    "needs {n} coefficients on q and {n_w} on w, got {} and {}",
+                    stop.q.len(),
+                    stop.w.len()
+                ),
+            );
+        }
+        if !stop.q.iter().chain(&stop.w).all(|v| v.is_finite()) {
+            return fail(stop, "a coefficient is not finite".to_owned());
+        }
+        if stop.q.iter().all(|v| *v == 0.0) {
+            return fail(stop, "its deflection involves no coordinate".to_owned());
+        }
+        if !(stop.k.is_finite() && stop.k > 0.0) {
+            return fail(
+                stop,
+                format!("stiffness must be positive and finite, got {}", stop.k),
+            );
+        }
+        if !(stop.c.is_finite() && stop.c >= 0.0) {
+            return fail(
+                stop,
+                format!("damping must be non-negative and finite, got {}", stop.c),
+            );
+        }
+        if !(stop.lower >= 0.0 && stop.upper >= 0.0) {
+            return fail(
+                stop,
+                format!(
+                    "clearances must be non-negative, got {} and {}",
+                    stop.lower, stop.upper
+                ),
+            );
+        }
+        if stop.lower.is_infinite() && stop.upper.is_infinite() {
+            return fail(
+                stop,
+                "both clearances are infinite: the stop never acts".to_owned(),
+            );
+        }
+        if stops[..i].iter().any(|other| other.name == stop.name) {
+            return fail(stop, "the name repeats".to_owned());
+        }
+    }
+    Ok(())
 }

@@ -29,6 +29,7 @@
 mod fixed;
 mod kernel;
 mod outputs;
+mod piecewise;
 mod recursion;
 mod response;
 mod sampling;
@@ -37,6 +38,10 @@ mod step;
 use nalgebra::{DMatrix, DVector};
 
 use crate::{Error, Result, StateSpace, check};
+pub use piecewise::{
+    ContactEvent, ContactKind, MAX_EVENTS_PER_SAMPLE, PiecewiseResponse, StopSide, StopSummary,
+    piecewise,
+};
 use recursion::{InputKind, Record, Recursion};
 pub use response::Response;
 pub(crate) use sampling::Sampled;
