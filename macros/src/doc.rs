@@ -399,6 +399,50 @@ fn write_rustdoc(out: &mut String, model: &Model, mx: &Matrices) -> fmt::Result 
         out.push_str("(equations: see `equations()`)\n");
     }
     out.push_str("```\n");
+    write_end_stops(out, model)
+}
+
+/// The end-stops, one line each: name, deflection, clearances, stiffness and
+/// damping (nothing for a model without).
+fn write_end_stops(out: &mut String, model: &Model) -> fmt::Result {
+    let stops = model.end_stops();
+    if stops.is_empty() {
+        return Ok(());
+    }
+    out.push_str(
+        "\n# End-stops\n\nThe matrices above are those of the free regime. Beyond its \
+         clearance on the deflection `d` a stop pushes back with `max(0, k p + c p')`, \
+         `p = d - upper` or `-lower - d` (`SecondOrderModel::end_stops`, \
+         `simulate::piecewise`):\n\n```text\n",
+    );
+    for stop in &stops {
+        let mut d = String::new();
+        for (signal, coef) in &stop.element.port {
+            let v = match signal {
+                crate::model::Signal::Q(i) => &model.coords[*i],
+                crate::model::Signal::W(i) => &model.disp_inputs[*i],
+                _ => continue,
+            };
+            push_product(&mut d, model, coef, &var(v, 0, Style::Text), Style::Text);
+        }
+        let [k, c, lower, upper] = stop.coefficients.map(|p| poly(model, p, Style::Text));
+        let clearance = if lower == upper {
+            format!("|d| <= {lower}")
+        } else {
+            let lower = if lower.contains(' ') {
+                format!("({lower})")
+            } else {
+                lower
+            };
+            format!("-{lower} <= d <= {upper}")
+        };
+        writeln!(
+            out,
+            "{}: d = {d}, free for {clearance}; k = {k}, c = {c}",
+            stop.name
+        )?;
+    }
+    out.push_str("```\n");
     Ok(())
 }
 
@@ -406,6 +450,57 @@ fn write_rustdoc(out: &mut String, model: &Model, mx: &Matrices) -> fmt::Result 
 mod tests {
     use super::{equations_latex, equations_text, rustdoc};
     use syn::parse_quote;
+
+    /// End-stops are listed after the equations, and only when there are some.
+    #[test]
+    fn end_stops_listing() {
+        let decl: crate::parse::ModelDecl = parse_quote! {
+            struct Stops {
+                params { m: 1.0, k: 10.0, ks: 1.0e5, cs: 300.0, gap: 0.05, lo: 0.02, l: 0.5 }
+                dofs { y: mass(m), z: mass(m) }
+                inputs { w: displacement }
+                elements {
+                    spring(k) between y, z; spring(k) between z, w;
+                    travel: endstop(ks, cs, gap) between y, z + l*w;
+                    endstop(ks, cs, lo, gap + lo) on z;
+                }
+            }
+        };
+        let model = crate::check::check(&decl).map_err(|e| e.errors.to_string());
+        let Ok(model) = model else {
+            panic!("{model:?}", model = model.err())
+        };
+        let mx = crate::assemble::assemble(&model).unwrap_or_default();
+        // the free regime: the stops add nothing to the matrices
+        assert_eq!(mx.k.entries.len(), 4); // [k, -k; -k, 2k]
+        assert!(mx.c.entries.is_empty());
+        let doc = rustdoc(&model, &mx, &[]);
+        let listing = doc
+            .split("# End-stops")
+            .nth(1)
+            .expect("an end-stop section");
+        assert!(
+            listing.contains("travel: d = y - z - l*w, free for |d| <= gap; k = ks, c = cs\n"),
+            "{listing}"
+        );
+        assert!(
+            listing.contains("endstop[1]: d = z, free for -lo <= d <= gap + lo; k = ks, c = cs\n"),
+            "{listing}"
+        );
+        // without stops, no section
+        let plain: crate::parse::ModelDecl = parse_quote! {
+            struct Plain {
+                params { m: 1.0, k: 10.0 }
+                dofs { y: mass(m) }
+                elements { spring(k) on y; }
+            }
+        };
+        let plain = crate::check::check(&plain)
+            .map_err(|e| e.errors.to_string())
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mx = crate::assemble::assemble(&plain).unwrap_or_default();
+        assert!(!rustdoc(&plain, &mx, &[]).contains("End-stops"));
+    }
 
     /// The listing of the derivatives as the language reference shows it for its `Beam`.
     #[test]

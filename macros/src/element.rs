@@ -22,6 +22,15 @@ pub enum ElementKind {
     PointMass(Poly),
     /// Force `b (a'' - b'')` between its ports: inertance `b` [kg].
     Inerter(Poly),
+    /// A unilateral stop beyond the clearances `-lower <= d <= upper`: force
+    /// `max(0, k p + c p')` on the penetration `p`; nothing in the free
+    /// regime's matrices, listed for the runtime (`SecondOrderModel::end_stops`).
+    EndStop {
+        k: Poly,
+        c: Poly,
+        lower: Poly,
+        upper: Poly,
+    },
 }
 
 /// One argument an element kind takes, as the checker lowers it.
@@ -85,6 +94,17 @@ impl parse::ElementKind {
                 ),
                 ..ports(&[Arg::Coefficient("inertance")])
             },
+            K::EndStop => ports(&[
+                Arg::Coefficient("stiffness"),
+                Arg::Coefficient("damping"),
+                Arg::Coefficient("clearance"),
+            ]),
+            K::EndStopAsymmetric => ports(&[
+                Arg::Coefficient("stiffness"),
+                Arg::Coefficient("damping"),
+                Arg::Coefficient("lower clearance"),
+                Arg::Coefficient("upper clearance"),
+            ]),
         }
     }
 }
@@ -105,6 +125,18 @@ impl ElementKind {
             (K::Force, [U(u)]) => ElementKind::Force(*u),
             (K::Mass, [C(m)]) => ElementKind::PointMass(m.clone()),
             (K::Inerter, [C(b)]) => ElementKind::Inerter(b.clone()),
+            (K::EndStop, [C(k), C(c), C(gap)]) => ElementKind::EndStop {
+                k: k.clone(),
+                c: c.clone(),
+                lower: gap.clone(),
+                upper: gap.clone(),
+            },
+            (K::EndStopAsymmetric, [C(k), C(c), C(lower), C(upper)]) => ElementKind::EndStop {
+                k: k.clone(),
+                c: c.clone(),
+                lower: lower.clone(),
+                upper: upper.clone(),
+            },
             _ => unreachable!("element arguments are lowered from the kind's spec"),
         }
     }
@@ -118,6 +150,7 @@ impl ElementKind {
             | ElementKind::Inerter(p) => vec![p],
             ElementKind::SpringDamper(k, c) => vec![k, c],
             ElementKind::Force(_) => Vec::new(),
+            ElementKind::EndStop { k, c, lower, upper } => vec![k, c, lower, upper],
         }
     }
 
@@ -146,7 +179,8 @@ impl ElementKind {
     }
 
     /// The force it transmits at deflection `d`, as `force(label)` gives it;
-    /// `None` for a point mass, which has no force of its own.
+    /// `None` for a point mass, which has no force of its own, and for an
+    /// end-stop, whose force is not linear.
     pub fn force(&self, d: &Lin) -> Result<Option<Lin>, Overflow> {
         Ok(match self {
             ElementKind::Spring(k) => Some(d.scale(k)?),
@@ -158,7 +192,7 @@ impl ElementKind {
                 s.insert(Signal::U(*u), Poly::constant(Rational::ONE));
                 Some(Lin::from_linear(s))
             }
-            ElementKind::PointMass(_) => None,
+            ElementKind::PointMass(_) | ElementKind::EndStop { .. } => None,
         })
     }
 
@@ -175,6 +209,8 @@ impl ElementKind {
             }
             ElementKind::PointMass(m) | ElementKind::Inerter(m) => mx.add_outer(Block::Mass, m, d),
             ElementKind::Force(u) => mx.add_force(*u, d),
+            // open in the free regime: the runtime adds it in contact
+            ElementKind::EndStop { .. } => Ok(()),
         }
     }
 }

@@ -17,7 +17,7 @@ use quote::{format_ident, quote, quote_spanned};
 use crate::assemble::{Matrices, Sparse};
 use crate::derivatives::Partial;
 use crate::doc;
-use crate::model::{Model, ParamValue, Role};
+use crate::model::{Model, ParamValue, Role, Signal};
 use crate::symbolic::{Poly, Rational, Symbol};
 
 mod derivatives;
@@ -485,9 +485,11 @@ fn trait_impl(model: &Model, mx: &Matrices, partials: &[Partial], fixed: bool) -
         let b = body(m);
         quote!(#f: #b)
     });
+    let stops = end_stops(model);
     quote! {
         impl ::lumped::__private::lumped_model::SecondOrderModel for #name {
             #(#fns)*
+            #stops
             fn coordinate_names(&self) -> ::std::vec::Vec<&str> { Self::COORDINATES.to_vec() }
             fn displacement_input_names(&self) -> ::std::vec::Vec<&str> { Self::DISPLACEMENT_INPUTS.to_vec() }
             fn force_input_names(&self) -> ::std::vec::Vec<&str> { Self::FORCE_INPUTS.to_vec() }
@@ -496,6 +498,43 @@ fn trait_impl(model: &Model, mx: &Matrices, partials: &[Partial], fixed: bool) -
                 ::lumped::__private::lumped_model::OutputMap { #(#outs,)* }
             }
             #derivative
+        }
+    }
+}
+
+/// `SecondOrderModel::end_stops` of a model with end-stops; nothing for a
+/// model without (the trait's default lists none).
+fn end_stops(model: &Model) -> TokenStream {
+    let stops = model.end_stops();
+    if stops.is_empty() {
+        return TokenStream::new();
+    }
+    let items = stops.iter().map(|stop| {
+        let coefficient = |signal: Signal| {
+            stop.element
+                .port
+                .get(&signal)
+                .map_or_else(|| quote!(0.0f64), |p| poly(model, p))
+        };
+        let q = (0..model.n()).map(|i| coefficient(Signal::Q(i)));
+        let w = (0..model.n_w()).map(|i| coefficient(Signal::W(i)));
+        let name = &stop.name;
+        let [k, c, lower, upper] = stop.coefficients.map(|p| poly(model, p));
+        quote! {
+            ::lumped::__private::lumped_model::EndStop {
+                name: ::std::string::String::from(#name),
+                q: ::std::vec![#(#q),*],
+                w: ::std::vec![#(#w),*],
+                k: #k,
+                c: #c,
+                lower: #lower,
+                upper: #upper,
+            }
+        }
+    });
+    quote! {
+        fn end_stops(&self) -> ::std::vec::Vec<::lumped::__private::lumped_model::EndStop> {
+            ::std::vec![#(#items),*]
         }
     }
 }

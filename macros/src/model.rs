@@ -115,6 +115,16 @@ pub struct Element {
     pub site: Site,
     /// The element as messages name it: `spring`, ``spring `tyre` ``.
     pub what: String,
+    /// Its label as outputs name it (`tyre`, `tyre[2]`), if it has one.
+    pub label: Option<String>,
+}
+
+/// An end-stop as the generated code lists it ([`Model::end_stops`]).
+pub struct EndStopDecl<'a> {
+    pub name: String,
+    pub element: &'a Element,
+    /// `[k, c, lower, upper]`.
+    pub coefficients: [&'a Poly; 4],
 }
 
 /// An output: a linear combination of signals.
@@ -225,6 +235,28 @@ impl Model {
                         element: Some(i),
                     })
                     .collect(),
+            })
+            .collect()
+    }
+
+    /// The end-stops, in declaration order: each with its name (its label,
+    /// or `endstop[i]` for the `i`-th stop when it has none), its element and
+    /// its stiffness, damping and lower and upper clearances.
+    pub fn end_stops(&self) -> Vec<EndStopDecl<'_>> {
+        self.elements
+            .iter()
+            .filter_map(|e| match &e.kind {
+                ElementKind::EndStop { k, c, lower, upper } => Some((e, [k, c, lower, upper])),
+                _ => None,
+            })
+            .enumerate()
+            .map(|(i, (element, coefficients))| EndStopDecl {
+                name: element
+                    .label
+                    .clone()
+                    .unwrap_or_else(|| format!("endstop[{i}]")),
+                element,
+                coefficients,
             })
             .collect()
     }

@@ -49,6 +49,7 @@ pub mod kw {
     syn::custom_keyword!(damper);
     syn::custom_keyword!(spring_damper);
     syn::custom_keyword!(inerter);
+    syn::custom_keyword!(endstop);
     syn::custom_keyword!(between);
     syn::custom_keyword!(on);
     syn::custom_keyword!(at);
@@ -337,7 +338,7 @@ impl Parse for ForLoop {
 /// ```text
 /// ElementDecl := Label? ElementKind `(` (Expr),* `)` Connection `;`
 /// Label       := Ident (`[` Expr `]`)? `:`
-/// ElementKind := `spring` | `damper` | `spring_damper` | `inerter` | `force` | `mass`
+/// ElementKind := `spring` | `damper` | `spring_damper` | `inerter` | `force` | `mass` | `endstop`
 /// Connection  := `between` Expr `,` Expr | `on` Expr | `at` Expr
 /// ```
 pub struct ElementDecl {
@@ -363,6 +364,10 @@ pub enum ElementKind {
     Inerter,
     Force,
     Mass,
+    /// `endstop(k, c, gap)`: the same clearance on both sides.
+    EndStop,
+    /// `endstop(k, c, lower, upper)`: a clearance of its own on each side.
+    EndStopAsymmetric,
 }
 
 impl ElementKind {
@@ -374,6 +379,7 @@ impl ElementKind {
             ElementKind::Inerter => "inerter",
             ElementKind::Force => "force",
             ElementKind::Mass => "mass",
+            ElementKind::EndStop | ElementKind::EndStopAsymmetric => "endstop",
         }
     }
 }
@@ -421,6 +427,7 @@ fn parse_kind(input: ParseStream) -> syn::Result<(ElementKind, proc_macro2::Span
         kw::inerter => |_| ElementKind::Inerter,
         kw::force => |_| ElementKind::Force,
         kw::mass => |_| ElementKind::Mass,
+        kw::endstop => |_| ElementKind::EndStop,
     })?;
     Ok((kind, span))
 }
@@ -431,7 +438,12 @@ impl Parse for ElementDecl {
         let (kind, kind_span) = parse_kind(input)?;
         let content;
         let paren = parenthesized!(content in input);
-        let args = comma_separated(&content)?;
+        let args: Vec<Expr> = comma_separated(&content)?;
+        // `endstop` takes one clearance or two (lower, upper)
+        let kind = match kind {
+            ElementKind::EndStop if args.len() == 4 => ElementKind::EndStopAsymmetric,
+            other => other,
+        };
         let connection = input.parse()?;
         let semi = input.parse()?;
         Ok(ElementDecl {

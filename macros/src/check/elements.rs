@@ -170,7 +170,7 @@ impl Checker {
             return;
         };
         let kind = ElementKind::build(e.kind, args);
-        self.label(e, &kind, &port, &what);
+        let label = self.label(e, &kind, &port, &what);
         let first = e.label.as_ref().map_or(e.kind_span, |l| l.name.span());
         self.elements.push(Element {
             kind,
@@ -180,6 +180,7 @@ impl Checker {
                 last: e.semi.span,
             },
             what,
+            label,
         });
     }
 
@@ -298,7 +299,7 @@ impl Checker {
         kind: &ElementKind,
         port: &Linear,
         what: &str,
-    ) -> Option<()> {
+    ) -> Option<String> {
         let label = e.label.as_ref()?;
         let key = match &label.index {
             Some(ix) => Some(
@@ -331,7 +332,10 @@ impl Checker {
         };
         let deflection = kind.deflection(&d);
         members.insert(key, LabelTarget { deflection, force });
-        Some(())
+        Some(match key {
+            Some(i) => format!("{name}[{i}]"),
+            None => name,
+        })
     }
 }
 
