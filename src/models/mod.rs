@@ -17,7 +17,10 @@
 //! * [`ActiveVehicleCrew`]: [`VehicleCrew`] with a seat actuator, to close
 //!   the paper's seat controller around the whole vehicle;
 //! * [`TrackedVehicleCrew`]: the same crew and seat on a tracked vehicle
-//!   with seven road-wheel stations, the paper's "more detailed model".
+//!   with seven road-wheel stations, the paper's "more detailed model";
+//! * [`VehicleCrewWithStops`], [`ActiveVehicleCrewWithStops`]: the vehicle
+//!   with end-stops on the seat mount (a `+-50 mm` stroke), simulated with
+//!   [`simulate::piecewise`](crate::simulate::piecewise).
 
 mod crew;
 mod crew_seat;
@@ -28,4 +31,6 @@ mod vehicle_crew;
 pub use crew_seat::CrewSeat;
 pub use road_bump::RoadBump;
 pub use tracked::TrackedVehicleCrew;
-pub use vehicle_crew::{ActiveVehicleCrew, VehicleCrew};
+pub use vehicle_crew::{
+    ActiveVehicleCrew, ActiveVehicleCrewWithStops, VehicleCrew, VehicleCrewWithStops,
+};

@@ -10,6 +10,7 @@ macro_rules! two_station_vehicle {
     (
         $(#[$attr:meta])*
         $name:ident {
+            $(params { $($params:tt)* })?
             inputs { $($inputs:tt)* }
             elements { $($elements:tt)* }
         }
@@ -42,6 +43,7 @@ macro_rules! two_station_vehicle {
                     l1: 2.5,
                     /// Distance `l2` from the front virtual wheel to the centre of gravity (m), Table 3.
                     l2: 2.5,
+                    $($($params)*)?
                 }
                 dofs {
                     /// Rear virtual road wheel vertical displacement `Ywr` (m).
@@ -160,6 +162,126 @@ impl VehicleCrew {
     /// use lumped::models::VehicleCrew;
     ///
     /// let swapped = VehicleCrew::DEFAULT.with_suspension_values_swapped();
+    /// assert_eq!((swapped.kf, swapped.cf), (1.043658e6, 0.51905e5));
+    /// ```
+    pub const fn with_suspension_values_swapped(self) -> Self {
+        Self {
+            kf: self.cf,
+            kr: self.cr,
+            cf: self.kf,
+            cr: self.kr,
+            ..self
+        }
+    }
+}
+
+/// Declares a two-station vehicle with end-stops on the seat mount: the
+/// seat travel `y5 - y - xp*theta` is free within `+-stroke`, beyond it a
+/// rubber stop of stiffness `kstop` and damping `cstop` pushes back.
+macro_rules! seat_stops {
+    (
+        $(#[$attr:meta])*
+        $name:ident {
+            inputs { $($inputs:tt)* }
+            elements { $($elements:tt)* }
+        }
+    ) => {
+        two_station_vehicle! {
+            $(#[$attr])*
+            $name {
+                params {
+                    /// Seat suspension stroke on either side of the static position (m):
+                    /// +-50 mm, the stroke assumed in `docs/comfort.md` (not given by the paper).
+                    stroke: 0.05,
+                    /// End-stop buffer stiffness (N/m), assumed: an elastomer buffer about
+                    /// eleven times as stiff as the seat suspension `k5`; the paper gives none.
+                    kstop: 2.0e5,
+                    /// End-stop buffer damping (N s/m), assumed: about 7 % of critical for
+                    /// the seat and occupant (65 kg) on the buffer.
+                    cstop: 500.0,
+                }
+                inputs { $($inputs)* }
+                elements {
+                    seat_stop: endstop(kstop, cstop, stroke) between y5, y + xp*theta;
+                    $($elements)*
+                }
+            }
+        }
+    };
+}
+
+seat_stops! {
+    /// [`VehicleCrew`] with end-stops on the seat mount: the seat travel
+    /// `y5 - y - xp*theta` is free within `+-stroke` (50 mm), and beyond it an
+    /// elastomer buffer (`kstop`, `cstop`) pushes back, unilaterally
+    /// (`endstop` in `model!`). Its matrices are those of [`VehicleCrew`]
+    /// (the stops open); [`simulate::piecewise`](crate::simulate::piecewise)
+    /// follows the contacts.
+    ///
+    /// The stroke and the buffer are assumptions, not data of the paper:
+    /// `+-50 mm` is a typical working stroke of a suspension seat, and the
+    /// buffer's `2e5 N/m`, `500 N s/m` are of the order of the elastomer
+    /// end-stops of suspension seats modelled as linear spring-dampers in
+    /// studies of end-stop impacts (for instance X. Wu and M. J. Griffin, "A
+    /// semi-active control policy to reduce the occurrence and severity of
+    /// end-stop impacts in a suspension seat with an electrorheological fluid
+    /// damper", J. Sound Vib. 203(5), 1997); they are not measured values of
+    /// this seat, and `docs/comfort.md` shows how the results move with them.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped::SecondOrderModel;
+    /// use lumped::models::{VehicleCrew, VehicleCrewWithStops};
+    ///
+    /// let stopped = VehicleCrewWithStops::DEFAULT;
+    /// assert_eq!(stopped.k(), VehicleCrew::DEFAULT.k()); // the free regime
+    /// let stops = stopped.end_stops();
+    /// assert_eq!(stops[0].name, "seat_stop");
+    /// assert_eq!((stops[0].q[4], stops[0].q[5]), (1.0, -1.0)); // y5 - y - xp*theta
+    /// assert_eq!(stops[0].upper, 0.05);
+    /// ```
+    VehicleCrewWithStops {
+        inputs {}
+        elements {}
+    }
+}
+
+seat_stops! {
+    /// [`ActiveVehicleCrew`] with the end-stops of [`VehicleCrewWithStops`]
+    /// on the seat mount.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped::SecondOrderModel;
+    /// use lumped::models::ActiveVehicleCrewWithStops;
+    ///
+    /// let m = ActiveVehicleCrewWithStops::DEFAULT;
+    /// assert_eq!((ActiveVehicleCrewWithStops::N_W, ActiveVehicleCrewWithStops::N_U), (2, 1));
+    /// assert_eq!(m.end_stops()[0].k, 2.0e5);
+    /// ```
+    ActiveVehicleCrewWithStops {
+        inputs {
+            /// Seat actuator force between the seat and the chassis (N).
+            u: force,
+        }
+        elements {
+            force(u) between y5, y + xp*theta;
+        }
+    }
+}
+
+impl VehicleCrewWithStops {
+    /// The same model with the suspension stiffness and damping values
+    /// interchanged, as [`VehicleCrew::with_suspension_values_swapped`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped::models::VehicleCrewWithStops;
+    ///
+    /// let swapped = VehicleCrewWithStops::DEFAULT.with_suspension_values_swapped();
     /// assert_eq!((swapped.kf, swapped.cf), (1.043658e6, 0.51905e5));
     /// ```
     pub const fn with_suspension_values_swapped(self) -> Self {

@@ -821,23 +821,25 @@ impl Simulation<'_> {
             }
         }
         let mut r = self.regime(&states)?;
+        let mut next = vec![0.0; n_in];
+        let mut x_end = vec![0.0; n2];
+        let mut input = step_input(column(0), column(0), n_w, n_u, h);
+        let mut scratch = [input.e0.clone(), input.e0.clone()];
         let mut z = vec![0.0; n2 + 2 * n_in + 1];
         z[n2 + 2 * n_in] = 1.0;
         let mut out: Vec<Block> = vec![[0.0; LANES]; self.regimes[r].stacked.row_blocks()];
         let mut init = out.clone();
         for k in 0..len {
-            let next: Vec<f64> = if k + 1 < len {
-                column(k + 1).to_vec()
+            if k + 1 < len {
+                next.copy_from_slice(column(k + 1));
             } else if k > 0 {
                 // the last sample: the rate of the step ending there
-                column(k)
-                    .iter()
-                    .zip(column(k - 1))
-                    .map(|(a, b)| 2.0 * a - b)
-                    .collect()
+                for ((v, a), b) in next.iter_mut().zip(column(k)).zip(column(k - 1)) {
+                    *v = 2.0 * a - b;
+                }
             } else {
-                column(k).to_vec()
-            };
+                next.copy_from_slice(column(k));
+            }
             z[..n2].copy_from_slice(&x);
             z[n2..n2 + n_in].copy_from_slice(column(k));
             z[n2 + n_in..n2 + 2 * n_in].copy_from_slice(&next);
@@ -852,7 +854,7 @@ impl Simulation<'_> {
             for (o, y) in flat[n2..n2 + p].iter().enumerate() {
                 y_data[o * len + k] = *y;
             }
-            let input = step_input(column(k), &next, n_w, n_u, h);
+            fill_step_input(&mut input, column(k), &next, n_w, n_u, h);
             let at = Point {
                 x: &x,
                 e: &input.e0,
@@ -867,14 +869,15 @@ impl Simulation<'_> {
             if k + 1 == len {
                 break;
             }
-            let mut x_end = flat[..n2].to_vec();
-            if s > 0 {
-                let mut t = 0.0;
-                let mut x_start = x.clone();
+            x_end.copy_from_slice(&flat[..n2]);
+            let mut found = if s > 0 {
+                self.first_event(r, &states, &x, 0.0, &x_end, &input, &mut scratch)?
+            } else {
+                None
+            };
+            if found.is_some() {
                 let mut count = 0;
-                while let Some((i, watch, te, xe)) =
-                    self.first_event(r, &states, &x_start, t, &x_end, &input)?
-                {
+                while let Some((i, watch, te, xe)) = found.take() {
                     count += 1;
                     if count > self.max_events {
                         return Err(Error::Unsupported {
@@ -930,11 +933,10 @@ impl Simulation<'_> {
                     } else {
                         xe.clone()
                     };
-                    x_start = xe;
-                    t = te;
+                    found = self.first_event(r, &states, &xe, te, &x_end, &input, &mut scratch)?;
                 }
             }
-            x = x_end;
+            std::mem::swap(&mut x, &mut x_end);
         }
         let time = DVector::from_vec(response::filled(len, |k| k as f64 * h)?);
         let states_m = DMatrix::from_vec(n2, len, x_data);
@@ -960,6 +962,7 @@ impl Simulation<'_> {
     /// The earliest event in `[t, h]` of the step from `xa` (at `t`) to `xb`
     /// (at `h`) in regime `r`: the stop, what it watched, the time in the
     /// step and the exact state there (just past the switch).
+    #[allow(clippy::too_many_arguments)]
     fn first_event(
         &self,
         r: usize,
@@ -968,12 +971,16 @@ impl Simulation<'_> {
         t: f64,
         xb: &[f64],
         input: &StepInput,
+        scratch: &mut [Vec<f64>; 2],
     ) -> Result<Option<Located>> {
         let h = self.h;
-        let ea = input_at(input, t);
-        let eb = input_at(input, h);
-        let pa = Point { x: xa, e: &ea };
-        let pb = Point { x: xb, e: &eb };
+        let [ea, eb] = scratch;
+        for (j, (a, b)) in input.e0.iter().zip(&input.e1).enumerate() {
+            ea[j] = a + t * b;
+            eb[j] = a + h * b;
+        }
+        let pa = Point { x: xa, e: ea };
+        let pb = Point { x: xb, e: eb };
         let span = h - t;
         let mut best: Option<Located> = None;
         for (i, stop) in self.stops.iter().enumerate() {
@@ -1080,8 +1087,25 @@ impl Simulation<'_> {
 /// `e0` and `e1` of the step from the record column `now` to `next`.
 fn step_input(now: &[f64], next: &[f64], n_w: usize, n_u: usize, h: f64) -> StepInput {
     let me = 2 * n_w + n_u + 1;
-    let mut e0 = vec![0.0; me];
-    let mut e1 = vec![0.0; me];
+    let mut input = StepInput {
+        e0: vec![0.0; me],
+        e1: vec![0.0; me],
+    };
+    fill_step_input(&mut input, now, next, n_w, n_u, h);
+    input
+}
+
+/// [`step_input`] into an existing one.
+fn fill_step_input(
+    input: &mut StepInput,
+    now: &[f64],
+    next: &[f64],
+    n_w: usize,
+    n_u: usize,
+    h: f64,
+) {
+    let StepInput { e0, e1 } = input;
+    let me = e0.len();
     for j in 0..n_w {
         let rate = (next[j] - now[j]) / h;
         e0[j] = now[j];
@@ -1093,7 +1117,6 @@ fn step_input(now: &[f64], next: &[f64], n_w: usize, n_u: usize, h: f64) -> Step
         e1[2 * n_w + j] = (next[n_w + j] - now[n_w + j]) / h;
     }
     e0[me - 1] = 1.0;
-    StepInput { e0, e1 }
 }
 
 /// `e(t) = e0 + t e1`.
