@@ -677,6 +677,57 @@ mod tests {
         (code.len(), start.elapsed().as_secs_f64())
     }
 
+    /// A model without end-stops generates no `end_stops` (the trait's default,
+    /// so its code is what it was before stops existed); one with stops lists
+    /// them with their coefficients as field expressions.
+    #[test]
+    fn end_stops_are_generated_only_for_models_with_stops() {
+        let code = |elements: proc_macro2::TokenStream| {
+            let tokens = quote! {
+                struct Seat {
+                    params { m: 1.0, k: 1000.0, ks: 1.0e5, cs: 10.0, gap: 0.05, l: 2.0 }
+                    dofs { x: mass(m), y: mass(m) }
+                    inputs { w: displacement }
+                    elements { spring(k) between x, y; spring(k) between y, w; #elements }
+                }
+            };
+            crate::pipeline::compile(tokens)
+                .map(|t| t.to_string())
+                .unwrap_or_else(|(e, _)| panic!("{e}"))
+        };
+        let plain = code(quote!());
+        assert!(!plain.contains("end_stops"), "{plain}");
+        assert!(!plain.contains("End-stops"));
+        let stopped = code(quote!(travel: endstop(ks, cs, gap) between y, l*w;));
+        assert!(stopped.contains("fn end_stops"));
+        assert!(
+            stopped.contains("name : :: std :: string :: String :: from (\"travel\")"),
+            "{stopped}"
+        );
+        assert!(
+            stopped.contains("w : :: std :: vec ! [- self . l]"),
+            "{stopped}"
+        );
+        assert!(
+            stopped.contains("lower : self . gap , upper : self . gap"),
+            "{stopped}"
+        );
+        // the free regime: the same stiffness and damping with and without the stop
+        let body = |c: &str, f: &str| {
+            let start = c.find(&format!("pub const fn {f}")).expect(f);
+            let end = c[start + 10..].find("pub const fn").expect(f) + start + 10;
+            c[start..end].to_owned()
+        };
+        for f in [
+            "stiffness (",
+            "damping (",
+            "displacement_stiffness (",
+            "displacement_damping (",
+        ] {
+            assert_eq!(body(&plain, f), body(&stopped, f), "{f}");
+        }
+    }
+
     #[test]
     fn generated_code_grows_linearly_with_the_elements() {
         for arrays in [false, true] {
