@@ -319,6 +319,10 @@ impl StopState {
 struct Stop {
     g: Vec<f64>,
     h: Vec<f64>,
+    /// The nonzero entries of `g` and `h`, `(index, coefficient)`: a stop's
+    /// deflection is read at both ends of every step.
+    g_nz: Vec<(usize, f64)>,
+    h_nz: Vec<(usize, f64)>,
     k: f64,
     c: f64,
     upper: f64,
@@ -326,6 +330,26 @@ struct Stop {
 }
 
 impl Stop {
+    fn new(spec: &EndStop) -> Self {
+        let nonzero = |v: &[f64]| -> Vec<(usize, f64)> {
+            v.iter()
+                .copied()
+                .enumerate()
+                .filter(|(_, c)| *c != 0.0)
+                .collect()
+        };
+        Self {
+            g: spec.q.clone(),
+            h: spec.w.clone(),
+            g_nz: nonzero(&spec.q),
+            h_nz: nonzero(&spec.w),
+            k: spec.k,
+            c: spec.c,
+            upper: spec.upper,
+            lower: spec.lower,
+        }
+    }
+
     fn gap(&self, side: StopSide) -> f64 {
         match side {
             StopSide::Upper => self.upper,
@@ -448,17 +472,7 @@ pub fn piecewise<S: SecondOrderModel + ?Sized>(
     let len = inputs.ncols();
     let p = base.out.n_outputs();
     response::budget(2 * n, n_in, p + specs.len(), len as u128)?;
-    let stops: Vec<Stop> = specs
-        .iter()
-        .map(|s| Stop {
-            g: s.q.clone(),
-            h: s.w.clone(),
-            k: s.k,
-            c: s.c,
-            upper: s.upper,
-            lower: s.lower,
-        })
-        .collect();
+    let stops: Vec<Stop> = specs.iter().map(Stop::new).collect();
     let mut sim = Simulation {
         base: &base,
         stops: &stops,
@@ -717,8 +731,10 @@ impl Simulation<'_> {
         let n_w = stop.h.len();
         let (q, v) = at.x.split_at(n);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let d = dot(&stop.g, q) + dot(&stop.h, &at.e[..n_w]);
-        let dv = dot(&stop.g, v) + dot(&stop.h, &at.e[n_w..2 * n_w]);
+        let sparse = |a: &[(usize, f64)], b: &[f64]| a.iter().map(|(j, c)| c * b[*j]).sum::<f64>();
+        let (w, wd) = at.e[..2 * n_w].split_at(n_w);
+        let d = sparse(&stop.g_nz, q) + sparse(&stop.h_nz, w);
+        let dv = sparse(&stop.g_nz, v) + sparse(&stop.h_nz, wd);
         let sign = side.sign();
         let da = if acc {
             let reg = &self.regimes[r];
@@ -1192,17 +1208,7 @@ mod tests {
         .unwrap();
         let base = CheckedModel::new(&sys).unwrap();
         let specs = sys.end_stops();
-        let stops: Vec<Stop> = specs
-            .iter()
-            .map(|s| Stop {
-                g: s.q.clone(),
-                h: s.w.clone(),
-                k: s.k,
-                c: s.c,
-                upper: s.upper,
-                lower: s.lower,
-            })
-            .collect();
+        let stops: Vec<Stop> = specs.iter().map(Stop::new).collect();
         let inputs = DMatrix::from_element(1, 20, 1.0);
         let run = |max_events| {
             let mut sim = Simulation {
