@@ -160,6 +160,7 @@ fn without_contact_it_is_lsim_continuous_with_linear_hold() {
         }
     }
     assert!(worst <= 1e-13 * scale, "{worst:e} of {scale:e}");
+    println!("against lsim_continuous: {worst:e} m of {scale:e} m");
     // and the same physical-realization input matrix for the free model: the states agree
     assert!(
         r.stops()
@@ -347,11 +348,20 @@ fn errors_are_typed() {
             ..
         })
     ));
-    let long = DMatrix::zeros(1, 200_000_000);
-    assert!(matches!(
-        simulate::piecewise(&sys, 0.1, &long),
-        Err(Error::TooLarge { .. })
-    ));
+    // 2000 outputs of 300 000 samples: 4.8 GB of record, refused before any is allocated
+    let mut many = OutputMap::zeros(2000, 1, 0, 1);
+    many.q.fill(1.0);
+    let wide = sys
+        .clone()
+        .with_outputs((0..2000).map(|i| format!("y{i}")), many)
+        .unwrap();
+    match simulate::piecewise(&wide, 0.1, &DMatrix::zeros(1, 300_000)) {
+        Err(Error::TooLarge { bytes, limit, .. }) => {
+            assert_eq!(bytes, 300_000 * (2 + 1 + 2000 + 1 + 1) * 8);
+            assert_eq!(limit, 1 << 32);
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
