@@ -439,9 +439,10 @@ impl Parse for ElementDecl {
         let content;
         let paren = parenthesized!(content in input);
         let args: Vec<Expr> = comma_separated(&content)?;
-        // `endstop` takes one clearance or two (lower, upper)
+        // `endstop` takes one clearance or two (lower, upper); beyond three
+        // arguments a wrong count is reported against the two-clearance form
         let kind = match kind {
-            ElementKind::EndStop if args.len() == 4 => ElementKind::EndStopAsymmetric,
+            ElementKind::EndStop if args.len() >= 4 => ElementKind::EndStopAsymmetric,
             other => other,
         };
         let connection = input.parse()?;

@@ -36,6 +36,10 @@ use crate::{EndStop, Error, Result, SecondOrderModel, check};
 /// Most switching events (contacts, releases and the silent passage of a
 /// released stop back into its clearance) within one sample; beyond, the
 /// stop chatters and the simulation fails with [`Error::Unsupported`].
+///
+/// ```
+/// assert_eq!(lumped_model::simulate::MAX_EVENTS_PER_SAMPLE, 32);
+/// ```
 pub const MAX_EVENTS_PER_SAMPLE: usize = 32;
 
 /// Relative tolerance of an event time, as a fraction of the step.
@@ -127,7 +131,25 @@ pub struct StopSummary {
 ///
 /// # Examples
 ///
-/// See [`piecewise`].
+/// ```
+/// use lumped_model::{EndStop, SecondOrderSystem, simulate};
+/// use nalgebra::DMatrix;
+///
+/// // a unit mass on a unit spring, a 0.2 N force step, a stop 0.3 beyond rest
+/// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
+///     .with_force_inputs(["f"], DMatrix::identity(1, 1))?
+///     .with_end_stops([EndStop::symmetric("stop", vec![1.0], vec![], 1.0e3, 5.0, 0.3)])?;
+/// let r = simulate::piecewise(&sys, 0.01, &DMatrix::from_element(1, 1000, 0.2))?;
+/// // free, x = 0.2 (1 - cos t) would peak at 0.4; it meets the stop at t = 2 pi / 3
+/// let first = &r.events()[0];
+/// assert!((first.time - 2.0 * std::f64::consts::FRAC_PI_3).abs() < 1e-12);
+/// // at 0.17 m/s into a 1000 N/m stop: about 5 mm of penetration
+/// let peak = r.output("q0")?.iter().fold(0.0_f64, |m, x| m.max(*x));
+/// assert!(peak > 0.3 && peak < 0.31, "{peak}");
+/// assert!(r.stops()[0].peak_force > 4.0);
+/// assert_eq!(r.contact_force("stop")?.len(), r.len());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PiecewiseResponse {
     time: DVector<f64>,
