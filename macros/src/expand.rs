@@ -17,7 +17,7 @@ use quote::{format_ident, quote, quote_spanned};
 use crate::assemble::{Matrices, Sparse};
 use crate::derivatives::Partial;
 use crate::doc;
-use crate::model::{Model, ParamValue, Role};
+use crate::model::{Model, ParamValue, Role, Signal};
 use crate::symbolic::{Poly, Rational, Symbol};
 
 mod derivatives;
@@ -492,9 +492,11 @@ fn trait_impl(model: &Model, mx: &Matrices, partials: &[Partial], fixed: bool) -
         let b = body(m);
         quote!(#f: #b)
     });
+    let stops = end_stops(model);
     quote! {
         impl ::lumped::__private::lumped_model::SecondOrderModel for #name {
             #(#fns)*
+            #stops
             fn coordinate_names(&self) -> ::std::vec::Vec<&str> { Self::COORDINATES.to_vec() }
             fn displacement_input_names(&self) -> ::std::vec::Vec<&str> { Self::DISPLACEMENT_INPUTS.to_vec() }
             fn force_input_names(&self) -> ::std::vec::Vec<&str> { Self::FORCE_INPUTS.to_vec() }
@@ -503,6 +505,43 @@ fn trait_impl(model: &Model, mx: &Matrices, partials: &[Partial], fixed: bool) -
                 ::lumped::__private::lumped_model::OutputMap { #(#outs,)* }
             }
             #derivative
+        }
+    }
+}
+
+/// `SecondOrderModel::end_stops` of a model with end-stops; nothing for a
+/// model without (the trait's default lists none).
+fn end_stops(model: &Model) -> TokenStream {
+    let stops = model.end_stops();
+    if stops.is_empty() {
+        return TokenStream::new();
+    }
+    let items = stops.iter().map(|stop| {
+        let coefficient = |signal: Signal| {
+            stop.element
+                .port
+                .get(&signal)
+                .map_or_else(|| quote!(0.0f64), |p| poly(model, p))
+        };
+        let q = (0..model.n()).map(|i| coefficient(Signal::Q(i)));
+        let w = (0..model.n_w()).map(|i| coefficient(Signal::W(i)));
+        let name = &stop.name;
+        let [k, c, lower, upper] = stop.coefficients.map(|p| poly(model, p));
+        quote! {
+            ::lumped::__private::lumped_model::EndStop {
+                name: ::std::string::String::from(#name),
+                q: ::std::vec![#(#q),*],
+                w: ::std::vec![#(#w),*],
+                k: #k,
+                c: #c,
+                lower: #lower,
+                upper: #upper,
+            }
+        }
+    });
+    quote! {
+        fn end_stops(&self) -> ::std::vec::Vec<::lumped::__private::lumped_model::EndStop> {
+            ::std::vec![#(#items),*]
         }
     }
 }
@@ -643,6 +682,57 @@ mod tests {
             .map(|t| t.to_string())
             .unwrap_or_default();
         (code.len(), start.elapsed().as_secs_f64())
+    }
+
+    /// A model without end-stops generates no `end_stops` (the trait's default,
+    /// so its code is what it was before stops existed); one with stops lists
+    /// them with their coefficients as field expressions.
+    #[test]
+    fn end_stops_are_generated_only_for_models_with_stops() {
+        let code = |elements: proc_macro2::TokenStream| {
+            let tokens = quote! {
+                struct Seat {
+                    params { m: 1.0, k: 1000.0, ks: 1.0e5, cs: 10.0, gap: 0.05, l: 2.0 }
+                    dofs { x: mass(m), y: mass(m) }
+                    inputs { w: displacement }
+                    elements { spring(k) between x, y; spring(k) between y, w; #elements }
+                }
+            };
+            crate::pipeline::compile(tokens)
+                .map(|t| t.to_string())
+                .unwrap_or_else(|(e, _)| panic!("{e}"))
+        };
+        let plain = code(quote!());
+        assert!(!plain.contains("end_stops"), "{plain}");
+        assert!(!plain.contains("End-stops"));
+        let stopped = code(quote!(travel: endstop(ks, cs, gap) between y, l*w;));
+        assert!(stopped.contains("fn end_stops"));
+        assert!(
+            stopped.contains("name : :: std :: string :: String :: from (\"travel\")"),
+            "{stopped}"
+        );
+        assert!(
+            stopped.contains("w : :: std :: vec ! [- self . l]"),
+            "{stopped}"
+        );
+        assert!(
+            stopped.contains("lower : self . gap , upper : self . gap"),
+            "{stopped}"
+        );
+        // the free regime: the same stiffness and damping with and without the stop
+        let body = |c: &str, f: &str| {
+            let start = c.find(&format!("pub const fn {f}")).expect(f);
+            let end = c[start + 10..].find("pub const fn").expect(f) + start + 10;
+            c[start..end].to_owned()
+        };
+        for f in [
+            "stiffness (",
+            "damping (",
+            "displacement_stiffness (",
+            "displacement_damping (",
+        ] {
+            assert_eq!(body(&plain, f), body(&stopped, f), "{f}");
+        }
     }
 
     #[test]
