@@ -18,8 +18,8 @@ fn ride(c: &mut Criterion) {
     let model = VehicleCrew::DEFAULT;
     let speed = 10.0;
     let road = RoadInput::iso8608(Iso8608::C, speed)
-        .wheel("a1", 0.0)
-        .wheel("a2", (model.l1 + model.l2) / speed);
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2);
     let mut group = c.benchmark_group("comfort");
     group
         .sample_size(20)

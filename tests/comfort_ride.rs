@@ -65,7 +65,7 @@ fn spectral_and_lyapunov_agree_for_one_wheel() {
     ] {
         let road = RoadInput::iso8608(Iso8608::C, speed)
             .with_cutoff(cutoff)
-            .wheel("a1", 0.0);
+            .wheel_at("a1", 0.0);
         let spectral =
             ride_rms(&model, &road, output, weighting).unwrap_or_else(|e| panic!("{output}: {e}"));
         let shaping = Iso8608::C.shaping_filter(speed, cutoff).expect("valid");
@@ -89,8 +89,8 @@ fn delayed_wheels_agree_with_a_dense_quadrature() {
     let speed = 10.0;
     let delay = (model.l1 + model.l2) / speed;
     let road = RoadInput::iso8608(Iso8608::D, speed)
-        .wheel("a1", 0.0)
-        .wheel("a2", delay);
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", delay * speed);
     let ours = ride_rms(&model, &road, "head_acc", Some(Weighting::Wk)).expect("integrable");
     // composite Simpson on a uniform grid in f over 2 mHz - 50 Hz, fine
     // enough for the delay's 1/τ = 2 Hz ripple (h = 2 mHz)
@@ -106,8 +106,8 @@ fn delayed_wheels_agree_with_a_dense_quadrature() {
     assert!((ours / dense - 1.0).abs() < 1e-6);
     // the delay matters: without it the answer differs
     let together = RoadInput::iso8608(Iso8608::D, speed)
-        .wheel("a1", 0.0)
-        .wheel("a2", 0.0);
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", 0.0);
     let same = ride_rms(&model, &together, "head_acc", Some(Weighting::Wk)).expect("valid");
     assert!((same / ours - 1.0).abs() > 0.05);
 }
@@ -150,8 +150,8 @@ fn a_simulated_record_agrees_with_the_spectral_value() {
     let e = Exposure::new(&weighted[skip..], fs).expect("valid");
     let road = RoadInput::iso8608(Iso8608::D, speed)
         .with_cutoff(cutoff)
-        .wheel("a1", 0.0)
-        .wheel("a2", delay);
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", delay * speed);
     let exact = ride_rms(&model, &road, "head_acc", Some(Weighting::Wk)).expect("valid");
     // standard error of an r.m.s. from a record of length T of a Gaussian
     // process: var(σ̂²) ≈ (1/T) ∫ G(f)² df, so std(σ̂)/σ ≈ (∫G² df / T)^½ / (2σ²)
@@ -171,26 +171,25 @@ fn a_simulated_record_agrees_with_the_spectral_value() {
 #[test]
 fn bad_roads_and_names_are_typed_errors() {
     let model = VehicleCrew::DEFAULT;
-    let ok = RoadInput::iso8608(Iso8608::C, 10.0).wheel("a1", 0.0);
+    let ok = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("a1", 0.0);
     assert!(matches!(
         ride_rms(&model, &ok, "nose_acc", None),
         Err(Error::UnknownName { kind: "output", .. })
     ));
-    let unknown = RoadInput::iso8608(Iso8608::C, 10.0).wheel("a9", 0.0);
+    let unknown = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("a9", 0.0);
     assert!(matches!(
         ride_rms(&model, &unknown, "head_acc", None),
         Err(Error::UnknownName { kind: "input", .. })
     ));
     for road in [
-        RoadInput::iso8608(Iso8608::C, 0.0).wheel("a1", 0.0),
-        RoadInput::iso8608(Iso8608::C, -3.0).wheel("a1", 0.0),
-        RoadInput::iso8608(Iso8608::C, f64::NAN).wheel("a1", 0.0),
-        RoadInput::iso8608(Iso8608::C, 10.0).wheel("a1", -0.1),
+        RoadInput::iso8608(Iso8608::C, 0.0).wheel_at("a1", 0.0),
+        RoadInput::iso8608(Iso8608::C, -3.0).wheel_at("a1", 0.0),
+        RoadInput::iso8608(Iso8608::C, f64::NAN).wheel_at("a1", 0.0),
+        RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("a1", -0.1),
         RoadInput::iso8608(Iso8608::C, 10.0)
-            .wheel("a1", 0.0)
-            .wheel("a1", 0.2),
+            .wheel_at("a1", 0.0)
+            .wheel_at("a1", 2.0),
         RoadInput::iso8608(Iso8608::C, 10.0),
-        RoadInput::events(10.0).wheel("a1", 0.0),
     ] {
         assert!(
             matches!(
@@ -202,16 +201,42 @@ fn bad_roads_and_names_are_typed_errors() {
     }
     // a wheel on a force input
     let seat = lumped::models::CrewSeat::DEFAULT;
-    let on_force = RoadInput::iso8608(Iso8608::C, 10.0).wheel("u", 0.0);
+    let on_force = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("u", 0.0);
     assert!(matches!(
         ride_rms(&seat, &on_force, "occupant_acc", None),
         Err(Error::WrongInputKind { .. })
     ));
-    let on_floor = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    let on_floor = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 0.0);
     assert!(ride_rms(&seat, &on_floor, "occupant_acc", Some(Weighting::Wk)).is_ok());
     // a displacement under a 1/n² road without cut-off has no finite variance
     assert!(matches!(
         ride_rms(&model, &ok, "head", None),
         Err(Error::Unsupported { .. })
     ));
+}
+
+#[test]
+fn the_state_space_path_equals_the_model_path() {
+    // the generated model, its proper and its physical realization (inputs
+    // a1, a2 and a1', a2') as plain state spaces: the same integrand
+    let model = VehicleCrew::DEFAULT;
+    let road = RoadInput::iso8608(Iso8608::C, 11.11)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2);
+    let proper = model.proper().expect("the crew outputs are proper");
+    let physical = model.physical().expect("valid");
+    for (output, w) in [
+        ("head_acc", Some(Weighting::Wk)),
+        ("chassis_acc", Some(Weighting::Wd)),
+        ("head_acc", None),
+    ] {
+        let ours = ride_rms(&model, &road, output, w).expect("integrable");
+        for system in [&proper, &physical] {
+            let other = ride_rms(system, &road, output, w).expect("integrable");
+            assert!(
+                (other / ours - 1.0).abs() < 1e-10,
+                "{output}: {other} vs {ours}"
+            );
+        }
+    }
 }

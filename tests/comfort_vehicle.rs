@@ -240,8 +240,8 @@ fn the_passive_road_rms_agrees_with_ride_rms_on_the_continuous_model() {
     let v = control::vehicle();
     for speed in [5.0, 11.11] {
         let road = RoadInput::iso8608(Iso8608::C, speed)
-            .wheel("a1", 0.0)
-            .wheel("a2", wheelbase() / speed);
+            .wheel_at("a1", 0.0)
+            .wheel_at("a2", wheelbase());
         for (out, w) in [("head_acc", Some(Weighting::Wk)), ("seat_travel", None)] {
             let exact = ride_rms(&v, &road, out, w).unwrap();
             let ours = c
@@ -306,7 +306,7 @@ fn road_input(inputs: &[&str], delays: &[f64], speed: f64) -> RoadInput {
         .iter()
         .zip(delays)
         .fold(RoadInput::iso8608(Iso8608::C, speed), |road, (i, d)| {
-            road.wheel(i, *d)
+            road.wheel_at(i, *d * speed)
         })
 }
 

@@ -107,8 +107,8 @@ fn physical() -> VehicleCrew {
 
 fn cab_road() -> RoadInput {
     RoadInput::iso8608(Iso8608::D, 15.0)
-        .wheel("w1", 0.0)
-        .wheel("w2", 0.21)
+        .wheel_at("w1", 0.0)
+        .wheel_at("w2", 0.21 * 15.0)
 }
 
 /// Central differences of `a_w` and the travel in `(ln k, ln c)` at `seat`,
@@ -343,7 +343,7 @@ fn bad_limits_and_roads_are_errors() {
             Err(SeatError::Limits(_))
         ));
     }
-    let wrong_wheel = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    let wrong_wheel = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 0.0);
     assert!(matches!(
         SeatProblem::new(&vehicle, &wrong_wheel, &SeatLimits::default()),
         Err(SeatError::Model(lumped::Error::UnknownName { .. }))

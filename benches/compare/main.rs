@@ -382,8 +382,8 @@ fn comfort_entries() -> Vec<Entry> {
     let model = lumped::models::VehicleCrew::DEFAULT;
     let speed = 10.0;
     let road = RoadInput::iso8608(Iso8608::C, speed)
-        .wheel("a1", 0.0)
-        .wheel("a2", (model.l1 + model.l2) / speed);
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2);
     let signal = comfort_signal();
     [
         run(

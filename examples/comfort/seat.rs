@@ -205,14 +205,14 @@ pub const PAPER_SPEED: f64 = 40.0 / 3.6;
 /// later.
 pub fn vehicle_road(model: &VehicleCrew, class: Iso8608, speed: f64) -> RoadInput {
     RoadInput::iso8608(class, speed)
-        .wheel("a1", 0.0)
-        .wheel("a2", (model.l1 + model.l2) / speed)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2)
 }
 
 /// An ISO 8608 road of `class` at `speed` (m/s) under the floor `w` of
 /// [`CrewSeat`] (the 2-DoF seat alone: its floor moves as the road).
 pub fn floor_road(class: Iso8608, speed: f64) -> RoadInput {
-    RoadInput::iso8608(class, speed).wheel("w", 0.0)
+    RoadInput::iso8608(class, speed).wheel_at("w", 0.0)
 }
 
 /// A composite 8-point Gauss-Legendre rule in frequency for [`ride_nodes`]:
@@ -284,8 +284,8 @@ const GL_W: [f64; 4] = [
 ///
 /// # Errors
 ///
-/// `lumped::Error::InvalidArgument` for a road without random profile, a
-/// non-positive speed or a negative delay; `UnknownName` for a wheel that
+/// `lumped::Error::InvalidArgument` for a
+/// non-positive speed or a negative position; `UnknownName` for a wheel that
 /// is not a displacement input of the model; the road's PSD errors.
 pub fn ride_nodes<M: SecondOrderModel + ?Sized>(
     model: &M,
@@ -293,12 +293,6 @@ pub fn ride_nodes<M: SecondOrderModel + ?Sized>(
     weighting: Option<Weighting>,
     rule: &Quadrature,
 ) -> lumped::Result<Vec<SpectralNode>> {
-    if road.class().is_none() {
-        return Err(lumped::Error::InvalidArgument {
-            name: "road",
-            reason: "a spectral objective needs a random profile (RoadInput::iso8608)".to_owned(),
-        });
-    }
     let names = model.displacement_input_names();
     let n_inputs = names.len() + model.force_input_names().len();
     let mut wheels = Vec::with_capacity(road.wheels().len());
@@ -310,16 +304,17 @@ pub fn ride_nodes<M: SecondOrderModel + ?Sized>(
                 known: names.iter().map(|s| (*s).to_owned()).collect(),
             });
         };
-        if !(wheel.delay.is_finite() && wheel.delay >= 0.0) {
+        let delay = road.delay(wheel);
+        if !(delay.is_finite() && delay >= 0.0) {
             return Err(lumped::Error::InvalidArgument {
-                name: "delay",
+                name: "position",
                 reason: format!(
-                    "wheel {}: delay must be finite and >= 0, got {}",
-                    wheel.input, wheel.delay
+                    "wheel {}: position must be finite and >= 0, got {}",
+                    wheel.input, wheel.position
                 ),
             });
         }
-        wheels.push((i, wheel.delay));
+        wheels.push((i, delay));
     }
     let longest = wheels.iter().map(|w| w.1).fold(0.0, f64::max);
     let max_width = if longest > 0.0 {

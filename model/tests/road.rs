@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use lumped_model::Error;
 use lumped_model::control::lyap;
-use lumped_model::road::{Iso8608, Profile, RoadEvent, RoadInput};
+use lumped_model::road::{Iso8608, Profile, RoadEvent, RoadEvents, RoadInput};
 
 #[test]
 fn classes_are_four_times_apart_with_their_bounds() {
@@ -74,7 +74,7 @@ fn the_shaping_filter_has_the_levelled_class_spectrum() {
     // PSD: 2 |H(jω)|² for unit-intensity white noise, one-sided in Hz
     let road = RoadInput::iso8608(Iso8608::E, speed)
         .with_cutoff(cutoff)
-        .wheel("w", 0.0);
+        .wheel_at("w", 0.0);
     for hz in [0.01, 0.3, 1.0, 10.0] {
         let w = 2.0 * PI * hz;
         let h2 = f.b[(0, 0)].powi(2) / (f.a[(0, 0)].powi(2) + w * w);
@@ -95,9 +95,9 @@ fn the_shaping_filter_has_the_levelled_class_spectrum() {
 #[test]
 fn events_reach_each_wheel_after_its_delay() {
     let speed = 5.0;
-    let road = RoadInput::events(speed)
-        .wheel("front", 0.0)
-        .wheel("rear", 0.6)
+    let road = RoadEvents::new(speed)
+        .wheel_at("front", 0.0)
+        .wheel_at("rear", 0.6 * speed)
         .event(RoadEvent::HalfSine {
             height: 0.08,
             length: 1.0,
@@ -123,8 +123,8 @@ fn events_reach_each_wheel_after_its_delay() {
 
 #[test]
 fn bad_roads_are_typed_errors() {
-    let bad_event = RoadInput::events(5.0)
-        .wheel("w", 0.0)
+    let bad_event = RoadEvents::new(5.0)
+        .wheel_at("w", 0.0)
         .event(RoadEvent::Ramp {
             height: 0.1,
             length: 0.0,
@@ -134,19 +134,18 @@ fn bad_roads_are_typed_errors() {
         bad_event.event_displacements(&[0.0]),
         Err(Error::InvalidArgument { name: "event", .. })
     ));
-    let ok = RoadInput::events(5.0).wheel("w", 0.0);
+    let ok = RoadEvents::new(5.0).wheel_at("w", 0.0);
     assert!(ok.event_displacements(&[f64::NAN]).is_err());
-    assert!(ok.temporal_psd(1.0).is_err()); // no random profile
     assert!(
         RoadInput::iso8608(Iso8608::A, 5.0)
-            .wheel("w", f64::INFINITY)
+            .wheel_at("w", f64::INFINITY)
             .temporal_psd(1.0)
             .is_err()
     );
     assert!(
         RoadInput::iso8608(Iso8608::A, 5.0)
             .with_cutoff(-1.0)
-            .wheel("w", 0.0)
+            .wheel_at("w", 0.0)
             .temporal_psd(1.0)
             .is_err()
     );
@@ -191,7 +190,7 @@ fn road_psds_are_finite_or_refused_by_name() {
     );
     // with a cut-off: (n_c V)² = 1e400 overflowed the denominator to a silent 0
     let road = RoadInput::iso8608(Iso8608::C, 1e200)
-        .wheel("w", 0.0)
+        .wheel_at("w", 0.0)
         .with_cutoff(1.0);
     for (f, exact) in [
         (0.0, 2.56e-206),
@@ -201,7 +200,7 @@ fn road_psds_are_finite_or_refused_by_name() {
         let g = road.temporal_psd(f).unwrap();
         assert!(rel(g, exact) < 1e-15, "{f:e}: {g:e} vs {exact:e}");
     }
-    let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 0.0);
     assert!(unsupported(plain.temporal_psd(1e-300)).contains("overflows"));
 }
 
@@ -268,8 +267,8 @@ fn shaped_samples_at_extreme_cutoffs_are_finite() {
 
 #[test]
 fn overlapping_events_beyond_f64_are_refused() {
-    let road = RoadInput::events(10.0)
-        .wheel("w", 0.0)
+    let road = RoadEvents::new(10.0)
+        .wheel_at("w", 0.0)
         .event(RoadEvent::Step {
             height: 1e308,
             start: 0.0,
@@ -317,7 +316,7 @@ mod ride_psd_extremes {
     #[test]
     fn ride_psds_are_finite_or_refused_by_name() {
         let body = body();
-        let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+        let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("road", 0.0);
         // far below the body mode z follows the road: G(1e-300) = 2.56e595 (was Ok([inf]))
         let reason = unsupported(ride_psd(&body, &road, "z", None, &[1e-300]));
         assert!(reason.contains("1e-300"), "{reason}");

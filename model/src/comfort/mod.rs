@@ -23,5 +23,5 @@ pub use guidance::{
     EuLevel, HealthZone,
 };
 pub use iso8041::{SawtoothBurst, ToneBurst};
-pub use spectral::{ride_psd, ride_rms};
+pub use spectral::{RideChannel, RideSystem, WheelColumns, ride_psd, ride_rms};
 pub use weighting::Weighting;

@@ -134,95 +134,137 @@ impl RoadEvent {
     }
 }
 
-/// One displacement input of a model that meets the road, `delay` seconds
-/// after the reference (a wheel `x_i` metres behind the first meets the same
-/// profile `x_i / V` later).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Wheel {
-    /// Name of the model's displacement input.
-    pub input: String,
-    /// Delay (s) after the reference wheel.
-    pub delay: f64,
-}
-
-/// A road under a vehicle at `speed`: a stationary random ISO 8608 profile
-/// and/or deterministic events, met by the named displacement inputs of a
-/// model with their delays.
-///
-/// The builder records; the checks (speed > 0, delays >= 0 and finite, at
-/// least one wheel, no wheel twice, events well formed, and the names
-/// against a model) are done by the functions that use the road, which
-/// return typed errors.
+/// One displacement input of a model that meets the road, `position` metres
+/// behind the first wheel: at speed `V` it meets the profile `position / V`
+/// seconds later ([`RoadInput::delay`], [`RoadEvents::delay`]).
 ///
 /// # Examples
 ///
 /// ```
-/// use lumped_model::road::{Iso8608, RoadEvent, RoadInput};
+/// use lumped_model::road::{Iso8608, RoadInput};
 ///
-/// // the paper's crew vehicle: a1 under the front wheel, a2 at l1 + l2 behind
+/// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("front", 0.0).wheel_at("rear", 2.9);
+/// let rear = &road.wheels()[1];
+/// assert_eq!((rear.input.as_str(), rear.position), ("rear", 2.9));
+/// assert!((road.delay(rear) - 0.29).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    /// Name of the model's displacement input.
+    pub input: String,
+    /// Distance (m) behind the first wheel.
+    pub position: f64,
+}
+
+/// Checks the speed and the wheels of a road.
+fn check_wheels(speed: f64, wheels: &[Wheel]) -> Result<()> {
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "speed",
+            reason: format!("road speed must be positive and finite, got {speed}"),
+        });
+    }
+    if wheels.is_empty() {
+        return Err(Error::InvalidArgument {
+            name: "wheels",
+            reason: "the road meets no input; add one with `wheel_at`".to_owned(),
+        });
+    }
+    for (i, w) in wheels.iter().enumerate() {
+        if !(w.position.is_finite() && w.position >= 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "position",
+                reason: format!(
+                    "wheel `{}`: position must be finite and >= 0 m behind the first wheel, got {}",
+                    w.input, w.position
+                ),
+            });
+        }
+        if wheels[..i].iter().any(|o| o.input == w.input) {
+            return Err(Error::InvalidArgument {
+                name: "wheels",
+                reason: format!("input `{}` is given twice", w.input),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A stationary random ISO 8608 road under a vehicle at `speed`, met by the
+/// named displacement inputs of a model at their positions along the road.
+/// Deterministic events are the other type, [`RoadEvents`]: a ride r.m.s.
+/// needs this one.
+///
+/// The builder records; the checks (speed > 0, positions >= 0 and finite,
+/// at least one wheel, no wheel twice, and the names against a model) are
+/// done by the functions that use the road, which return typed errors.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::road::{Iso8608, RoadInput};
+///
+/// // the paper's crew vehicle: a1 under the front wheel, a2 3.2 m behind
 /// let speed = 10.0;
 /// let road = RoadInput::iso8608(Iso8608::C, speed)
-///     .wheel("a1", 0.0)
-///     .wheel("a2", 3.2 / speed);
+///     .wheel_at("a1", 0.0)
+///     .wheel_at("a2", 3.2);
 /// assert_eq!(road.wheels().len(), 2);
+/// assert!((road.delay(&road.wheels()[1]) - 0.32).abs() < 1e-15);
 /// // the temporal PSD under every wheel
 /// assert!((road.temporal_psd(1.0)? - Iso8608::C.temporal_psd(speed, 1.0)?).abs() < 1e-18);
-///
-/// // a bump met by both wheels, the rear one 0.32 s later
-/// let bump = RoadInput::events(speed)
-///     .wheel("a1", 0.0)
-///     .wheel("a2", 0.32)
-///     .event(RoadEvent::Cosine { height: 0.05, length: 1.0, start: 1.0 });
-/// let z = bump.event_displacements(&[0.15, 0.47])?;
-/// assert!((z[0][0] - 0.05).abs() < 1e-12 && (z[1][1] - 0.05).abs() < 1e-12);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoadInput {
-    class: Option<Iso8608>,
+    class: Iso8608,
     speed: f64,
     cutoff: Option<f64>,
     wheels: Vec<Wheel>,
-    events: Vec<RoadEvent>,
 }
 
 impl RoadInput {
     /// A stationary random road of `class` at `speed` (m/s), no wheel yet.
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// assert_eq!(RoadInput::iso8608(Iso8608::B, 20.0).class(), Iso8608::B);
+    /// ```
     pub fn iso8608(class: Iso8608, speed: f64) -> Self {
         Self {
-            class: Some(class),
+            class,
             speed,
             cutoff: None,
             wheels: Vec::new(),
-            events: Vec::new(),
         }
     }
 
-    /// A road of deterministic events only, at `speed` (m/s).
-    pub fn events(speed: f64) -> Self {
-        Self {
-            class: None,
-            speed,
-            cutoff: None,
-            wheels: Vec::new(),
-            events: Vec::new(),
-        }
-    }
-
-    /// Adds the displacement input `input`, meeting the road `delay` seconds
-    /// after the reference.
-    pub fn wheel(mut self, input: &str, delay: f64) -> Self {
+    /// Adds the displacement input `input`, `position` metres behind the
+    /// first wheel (0 for the first); its delay is `position / speed`.
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("front", 0.0).wheel_at("rear", 2.9);
+    /// assert!((road.delay(&road.wheels()[1]) - 0.145).abs() < 1e-15);
+    /// ```
+    pub fn wheel_at(mut self, input: &str, position: f64) -> Self {
         self.wheels.push(Wheel {
             input: input.to_owned(),
-            delay,
+            position,
         });
         self
     }
 
-    /// Adds a deterministic event.
-    pub fn event(mut self, event: RoadEvent) -> Self {
-        self.events.push(event);
-        self
+    /// The delay (s) after the first wheel at which `wheel` meets the
+    /// profile: `position / speed`.
+    ///
+    /// ```
+    /// use lumped_model::road::{Iso8608, RoadInput};
+    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 5.0);
+    /// assert_eq!(road.delay(&road.wheels()[0]), 0.5);
+    /// ```
+    pub fn delay(&self, wheel: &Wheel) -> f64 {
+        wheel.position / self.speed
     }
 
     /// Levels the random profile's PSD below the cut-off `n_c` (cycle/m):
@@ -234,65 +276,51 @@ impl RoadInput {
     }
 
     /// The speed (m/s).
+    ///
+    /// ```
+    /// # use lumped_model::road::{Iso8608, RoadInput};
+    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).speed(), 12.0);
+    /// ```
     pub fn speed(&self) -> f64 {
         self.speed
     }
 
-    /// The roughness class of the random profile, if any.
-    pub fn class(&self) -> Option<Iso8608> {
+    /// The roughness class of the profile.
+    ///
+    /// ```
+    /// # use lumped_model::road::{Iso8608, RoadInput};
+    /// assert_eq!(RoadInput::iso8608(Iso8608::D, 12.0).class(), Iso8608::D);
+    /// ```
+    pub fn class(&self) -> Iso8608 {
         self.class
     }
 
-    /// The cut-off of the random profile's PSD (cycle/m), if any.
+    /// The cut-off of the profile's PSD (cycle/m), if any.
+    ///
+    /// ```
+    /// # use lumped_model::road::{Iso8608, RoadInput};
+    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).with_cutoff(0.01).cutoff(), Some(0.01));
+    /// ```
     pub fn cutoff(&self) -> Option<f64> {
         self.cutoff
     }
 
     /// The wheels, in the order added.
+    ///
+    /// ```
+    /// # use lumped_model::road::{Iso8608, RoadInput};
+    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).wheel_at("a", 0.0).wheels()[0].input, "a");
+    /// ```
     pub fn wheels(&self) -> &[Wheel] {
         &self.wheels
     }
 
-    /// The deterministic events.
-    pub fn road_events(&self) -> &[RoadEvent] {
-        &self.events
-    }
-
     /// Checks everything that does not need a model.
     pub(crate) fn checked(&self) -> Result<()> {
-        if !(self.speed.is_finite() && self.speed > 0.0) {
-            return Err(Error::InvalidArgument {
-                name: "speed",
-                reason: format!("road speed must be positive and finite, got {}", self.speed),
-            });
-        }
         if let Some(c) = self.cutoff {
             check::positive("cutoff", c)?;
         }
-        if self.wheels.is_empty() {
-            return Err(Error::InvalidArgument {
-                name: "wheels",
-                reason: "the road meets no input; add one with `wheel`".to_owned(),
-            });
-        }
-        for (i, w) in self.wheels.iter().enumerate() {
-            if !(w.delay.is_finite() && w.delay >= 0.0) {
-                return Err(Error::InvalidArgument {
-                    name: "delay",
-                    reason: format!(
-                        "wheel `{}`: delay must be finite and >= 0, got {}",
-                        w.input, w.delay
-                    ),
-                });
-            }
-            if self.wheels[..i].iter().any(|o| o.input == w.input) {
-                return Err(Error::InvalidArgument {
-                    name: "wheels",
-                    reason: format!("input `{}` is given twice", w.input),
-                });
-            }
-        }
-        self.events.iter().try_for_each(RoadEvent::checked)
+        check_wheels(self.speed, &self.wheels)
     }
 
     /// The one-sided temporal PSD (m²/Hz) of the random profile under each
@@ -315,9 +343,9 @@ impl RoadInput {
     /// use lumped_model::{Error, road::{Iso8608, RoadInput}};
     ///
     /// // (n_c V)² = 1e400 overflows, the PSD 2.56e-6 · 1e200 / 1e400 does not
-    /// let road = RoadInput::iso8608(Iso8608::C, 1e200).wheel("w", 0.0).with_cutoff(1.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 1e200).wheel_at("w", 0.0).with_cutoff(1.0);
     /// assert!((road.temporal_psd(0.0)? / 2.56e-206 - 1.0).abs() < 1e-15);
-    /// let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel("w", 0.0);
+    /// let plain = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 0.0);
     /// assert!(matches!(plain.temporal_psd(1e-300), Err(Error::Unsupported { .. })));
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -339,12 +367,7 @@ impl RoadInput {
     /// The temporal PSD as `(m, e)`, the value `m 2^e`.
     fn scaled_psd(&self, f_hz: f64) -> Result<(f64, i32)> {
         self.checked()?;
-        let Some(class) = self.class else {
-            return Err(Error::InvalidArgument {
-                name: "road",
-                reason: "the road has no random profile".to_owned(),
-            });
-        };
+        let class = self.class;
         let v = self.speed;
         match self.cutoff {
             Some(c) if f_hz.is_finite() && f_hz >= 0.0 => {
@@ -368,15 +391,153 @@ impl RoadInput {
             }
         }
     }
+}
+
+/// Deterministic road events (bumps, steps, ramps) under a vehicle at
+/// `speed`, met by the named displacement inputs of a model at their
+/// positions along the road. The random road is the other type,
+/// [`RoadInput`]; this one is for simulation, not for a ride r.m.s.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::road::{RoadEvent, RoadEvents};
+///
+/// // a bump met by both wheels, the rear one 3.2 m behind: 0.32 s later
+/// let bump = RoadEvents::new(10.0)
+///     .wheel_at("a1", 0.0)
+///     .wheel_at("a2", 3.2)
+///     .event(RoadEvent::Cosine { height: 0.05, length: 1.0, start: 1.0 });
+/// let z = bump.event_displacements(&[0.15, 0.47])?;
+/// assert!((z[0][0] - 0.05).abs() < 1e-12 && (z[1][1] - 0.05).abs() < 1e-12);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+///
+/// A ride r.m.s. needs a random road: on events it does not compile.
+///
+/// ```compile_fail
+/// use lumped_model::comfort::ride_rms;
+/// use lumped_model::road::RoadEvents;
+/// use lumped_model::StateSpace;
+///
+/// # let sys: StateSpace = unimplemented!();
+/// let road = RoadEvents::new(10.0).wheel_at("w", 0.0);
+/// let _ = ride_rms(&sys, &road, "y", None);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadEvents {
+    speed: f64,
+    wheels: Vec<Wheel>,
+    events: Vec<RoadEvent>,
+}
+
+impl RoadEvents {
+    /// A level road at `speed` (m/s), no wheel and no event yet.
+    ///
+    /// ```
+    /// use lumped_model::road::RoadEvents;
+    /// assert_eq!(RoadEvents::new(8.0).speed(), 8.0);
+    /// ```
+    pub fn new(speed: f64) -> Self {
+        Self {
+            speed,
+            wheels: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    /// Adds the displacement input `input`, `position` metres behind the
+    /// first wheel.
+    ///
+    /// ```
+    /// use lumped_model::road::RoadEvents;
+    /// let road = RoadEvents::new(5.0).wheel_at("front", 0.0).wheel_at("rear", 2.5);
+    /// assert_eq!(road.delay(&road.wheels()[1]), 0.5);
+    /// ```
+    pub fn wheel_at(mut self, input: &str, position: f64) -> Self {
+        self.wheels.push(Wheel {
+            input: input.to_owned(),
+            position,
+        });
+        self
+    }
+
+    /// Adds a deterministic event.
+    ///
+    /// ```
+    /// use lumped_model::road::{RoadEvent, RoadEvents};
+    /// let road = RoadEvents::new(5.0).event(RoadEvent::Step { height: 0.1, start: 2.0 });
+    /// assert_eq!(road.events().len(), 1);
+    /// ```
+    pub fn event(mut self, event: RoadEvent) -> Self {
+        self.events.push(event);
+        self
+    }
+
+    /// The speed (m/s).
+    ///
+    /// ```
+    /// # use lumped_model::road::RoadEvents;
+    /// assert_eq!(RoadEvents::new(3.0).speed(), 3.0);
+    /// ```
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// The wheels, in the order added.
+    ///
+    /// ```
+    /// # use lumped_model::road::RoadEvents;
+    /// assert_eq!(RoadEvents::new(3.0).wheel_at("w", 0.0).wheels().len(), 1);
+    /// ```
+    pub fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+
+    /// The events, in the order added.
+    ///
+    /// ```
+    /// # use lumped_model::road::RoadEvents;
+    /// assert!(RoadEvents::new(3.0).events().is_empty());
+    /// ```
+    pub fn events(&self) -> &[RoadEvent] {
+        &self.events
+    }
+
+    /// The delay (s) after the first wheel at which `wheel` meets the road:
+    /// `position / speed`.
+    ///
+    /// ```
+    /// # use lumped_model::road::RoadEvents;
+    /// let road = RoadEvents::new(4.0).wheel_at("w", 2.0);
+    /// assert_eq!(road.delay(&road.wheels()[0]), 0.5);
+    /// ```
+    pub fn delay(&self, wheel: &Wheel) -> f64 {
+        wheel.position / self.speed
+    }
+
+    fn checked(&self) -> Result<()> {
+        check_wheels(self.speed, &self.wheels)?;
+        self.events.iter().try_for_each(RoadEvent::checked)
+    }
 
     /// The height of the deterministic events under each wheel at each of
-    /// `times` (s): `out[wheel][k] = Σ events at x = V (t_k - delay)`.
+    /// `times` (s): `out[wheel][k] = Σ events at x = V t_k - position`.
     ///
     /// # Errors
     ///
     /// [`Error::InvalidArgument`] for an invalid road or a non-finite time;
     /// [`Error::Unsupported`] when the heights of overlapping events add up
     /// beyond `f64::MAX` (two steps of `1e308`), naming the wheel and time.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::road::{RoadEvent, RoadEvents};
+    /// let road = RoadEvents::new(2.0).wheel_at("w", 1.0).event(RoadEvent::Step { height: 0.1, start: 0.0 });
+    /// assert_eq!(road.event_displacements(&[0.4, 0.6])?, vec![vec![0.0, 0.1]]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn event_displacements(&self, times: &[f64]) -> Result<Vec<Vec<f64>>> {
         self.checked()?;
         if let Some(t) = times.iter().find(|t| !t.is_finite()) {
@@ -391,7 +552,7 @@ impl RoadInput {
                 times
                     .iter()
                     .map(|t| {
-                        let x = self.speed * (t - w.delay);
+                        let x = self.speed * (t - self.delay(w));
                         let z: f64 = self.events.iter().map(|e| e.height_at(x)).sum();
                         if z.is_finite() {
                             Ok(z)

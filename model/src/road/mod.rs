@@ -10,6 +10,6 @@ mod input;
 mod iso8608;
 mod profile;
 
-pub use input::{RoadEvent, RoadInput, Wheel};
+pub use input::{RoadEvent, RoadEvents, RoadInput, Wheel};
 pub use iso8608::Iso8608;
 pub use profile::Profile;
