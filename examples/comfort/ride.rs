@@ -233,7 +233,7 @@ impl RoadRecord {
         }
         let response = simulate::lsim(sys, &u, None)?;
         let outputs = (0..sys.n_outputs())
-            .map(|i| response.output(i).unwrap_or_default())
+            .map(|i| response.output_at(i).unwrap_or_default())
             .collect();
         Ok(Record {
             time: self.time.clone(),

@@ -171,9 +171,7 @@ pub fn floor_step(seat: &CrewSeat, gain: Option<&DMatrix<f64>>) -> Result<StepRe
         &StepSettings::new(floor, DURATION).with_amplitude(STEP),
     )?;
     let time: Vec<f64> = response.time().iter().copied().collect();
-    let travel = response
-        .output(closed.output_index("travel")?)
-        .unwrap_or_default();
+    let travel = response.output("travel")?;
     let force: Vec<f64> = (0..response.len())
         .map(|i| -(&k * response.states().column(i))[(0, 0)])
         .collect();

@@ -326,3 +326,54 @@ fn a_discrete_loop_sees_the_aliased_sampled_road() {
     );
     assert!(se < 0.02 * spectral, "{se} {spectral}");
 }
+
+#[test]
+fn the_loop_exposes_its_control_force_by_name() {
+    let k = DMatrix::from_row_slice(1, 4, &[0.0, 0.0, 2500.0, 0.0]);
+    let closed = quarter_car()
+        .state_feedback_on_with_inputs(&["u"], &k)
+        .unwrap();
+    assert_eq!(closed.output_names(), ["body_acc", "travel", "u"]);
+    // the force r.m.s. on the road: 2500 N s/m times the body velocity r.m.s.
+    let (speed, cutoff) = (20.0, 0.02);
+    let road = RoadInput::iso8608(Iso8608::D, speed)
+        .with_cutoff(cutoff)
+        .wheel_at("w", 0.0);
+    let force = ride_rms(&closed, &road, "u", None).unwrap();
+    let velocity = closed
+        .with_outputs(
+            DMatrix::from_row_slice(1, 4, &[0.0, 0.0, 1.0, 0.0]),
+            DMatrix::zeros(1, 2),
+        )
+        .unwrap();
+    let lyapunov = shaped(&velocity, 0, speed, cutoff)
+        .covariance(&DMatrix::identity(1, 1))
+        .unwrap()[(0, 0)]
+        .sqrt();
+    assert!(
+        (force / (2500.0 * lyapunov) - 1.0).abs() < 1e-8,
+        "{force} {lyapunov}"
+    );
+    // and a simulation reads it by name: u = -2500 zs' at every sample
+    let discrete = closed.discretize(0.01, Discretization::Zoh).unwrap();
+    let mut input = DMatrix::zeros(2, 50);
+    input.row_mut(0).fill(0.01);
+    let r = lumped_model::simulate::lsim(&discrete, &input, None).unwrap();
+    let u = r.output("u").unwrap();
+    for (i, u) in u.iter().enumerate() {
+        assert!((u + 2500.0 * r.states()[(2, i)]).abs() < 1e-9 * (1.0 + u.abs()));
+    }
+    assert!(matches!(
+        r.output("force"),
+        Err(Error::UnknownName { kind: "output", name, .. }) if name == "force"
+    ));
+    // an exposed input may not shadow an output
+    let renamed = quarter_car().with_output_names(["u", "travel"]).unwrap();
+    assert!(matches!(
+        renamed.state_feedback_on_with_inputs(&["u"], &k),
+        Err(Error::InvalidArgument {
+            name: "output_names",
+            ..
+        })
+    ));
+}

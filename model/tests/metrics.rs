@@ -32,7 +32,7 @@ fn oscillator_step(
             .with_time_step(h),
     )
     .unwrap();
-    (r.time().as_slice().to_vec(), r.output(0).unwrap())
+    (r.time().as_slice().to_vec(), r.output_at(0).unwrap())
 }
 
 #[test]
@@ -391,8 +391,12 @@ fn each_output_of_a_response_is_read_in_place() {
     .unwrap();
     let settings = StepInfoSettings::new(0.2);
     for output in 0..3 {
-        let copied =
-            StepInfo::new(r.time().as_slice(), &r.output(output).unwrap(), &settings).unwrap();
+        let copied = StepInfo::new(
+            r.time().as_slice(),
+            &r.output_at(output).unwrap(),
+            &settings,
+        )
+        .unwrap();
         assert_eq!(
             StepInfo::from_response(&r, output, &settings).unwrap(),
             copied

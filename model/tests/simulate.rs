@@ -132,7 +132,7 @@ fn crew_seat_floor_step_matches_python_control() {
     assert_eq!(r.len(), 4001);
     let reference: Vec<f64> = serde_json::from_value(fx["travel"].clone()).unwrap();
     let stride = fx["stride"].as_u64().unwrap() as usize;
-    let ours = r.output(0).unwrap();
+    let ours = r.output_at(0).unwrap();
     let scale = reference.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
     let worst = reference
         .iter()

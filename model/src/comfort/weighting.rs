@@ -229,7 +229,10 @@ impl Weighting {
     }
 
     /// A continuous state-space realization of the weighting, one input
-    /// (acceleration) and one output (weighted acceleration), `D = 0`.
+    /// (acceleration) named `in` and one output (weighted acceleration)
+    /// named as the weighting (`Wk`, `Wd`, ...), states `Wk.x0, Wk.x1, ...`,
+    /// `D = 0`: it can be [`connect`](crate::connect)ed after a loop's
+    /// output, or discretized into a sampled-data loop.
     ///
     /// The factors are realized in series (high pass, low pass, transition,
     /// step), each in controllable form, and the states are then balanced by
@@ -246,6 +249,8 @@ impl Weighting {
     /// let sys = Weighting::Wk.state_space();
     /// assert_eq!((sys.n_states(), sys.n_inputs(), sys.n_outputs()), (8, 1, 1));
     /// assert!(sys.poles()?.iter().all(|p| p.re < 0.0));
+    /// assert_eq!((sys.input_names(), sys.output_names()), (&["in".to_owned()][..], &["Wk".to_owned()][..]));
+    /// assert_eq!(sys.state_names()[7], "Wk.x7");
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn state_space(self) -> StateSpace {
@@ -279,7 +284,13 @@ impl Weighting {
         }
         let mut c = upstream;
         balance(&mut a, &mut b, &mut c);
-        StateSpace::unchecked(a, b, c, DMatrix::from_element(1, 1, feedthrough))
+        let sys = StateSpace::unchecked(a, b, c, DMatrix::from_element(1, 1, feedthrough));
+        let name = format!("{self:?}");
+        let states: Vec<String> = (0..n).map(|i| format!("{name}.x{i}")).collect();
+        // the names are unique and of the right counts: this cannot fail
+        sys.clone()
+            .with_names(states, ["in"], [name.as_str()])
+            .unwrap_or(sys)
     }
 }
 

@@ -159,7 +159,7 @@ fn recorded_states(sys: &StateSpace, record: Record) -> usize {
 /// )?;
 /// let u = DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]);
 /// let r = simulate::lsim(&sys, &u, None)?;
-/// assert_eq!(r.output(0), Some(vec![0.0, 1.0, 3.0, 6.0]));
+/// assert_eq!(r.output_at(0), Some(vec![0.0, 1.0, 3.0, 6.0]));
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
 pub fn lsim(sys: &StateSpace, u: &DMatrix<f64>, x0: Option<&DVector<f64>>) -> Result<Response> {
@@ -212,7 +212,7 @@ fn lsim_recorded(
 /// )?;
 /// let u = DMatrix::from_row_slice(1, 4, &[1.0, 2.0, 3.0, 4.0]);
 /// let r = simulate::lsim_outputs(&sys, &u, None)?;
-/// assert_eq!(r.output(0), Some(vec![0.0, 1.0, 3.0, 6.0]));
+/// assert_eq!(r.output_at(0), Some(vec![0.0, 1.0, 3.0, 6.0]));
 /// assert_eq!(r.states().shape(), (1, 0));
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -241,7 +241,7 @@ fn run_discrete(
         d: &sys.d,
         h: ts,
     };
-    recursion.run(u, kind, x0, record)
+    recursion.run(u, kind, x0, record).map(|r| r.named(sys))
 }
 
 /// Response of a continuous system to the input samples `u` (`m x N`, column
@@ -357,5 +357,5 @@ fn run_continuous(
         d: &sys.d,
         h,
     };
-    recursion.run(u, kind, x0, record)
+    recursion.run(u, kind, x0, record).map(|r| r.named(sys))
 }

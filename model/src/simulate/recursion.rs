@@ -94,6 +94,7 @@ impl Recursion<'_> {
                     input: u,
                     states,
                     outputs,
+                    output_names: Vec::new(),
                 };
                 (response, finite)
             }
@@ -126,6 +127,7 @@ impl Recursion<'_> {
                 input: u,
                 states,
                 outputs,
+                output_names: Vec::new(),
             });
         }
         // Filled in order as the loop produces them, never zeroed first.
@@ -174,6 +176,7 @@ impl Recursion<'_> {
             input: u,
             states,
             outputs,
+            output_names: Vec::new(),
         })
     }
 

@@ -31,9 +31,17 @@ pub struct Response {
     pub(super) input: DMatrix<f64>,
     pub(super) states: DMatrix<f64>,
     pub(super) outputs: DMatrix<f64>,
+    /// The simulated system's output names (set by the simulation entry points).
+    pub(super) output_names: Vec<String>,
 }
 
 impl Response {
+    /// The response with the output names of `sys`.
+    pub(super) fn named(mut self, sys: &crate::StateSpace) -> Self {
+        self.output_names = sys.output_names().to_vec();
+        self
+    }
+
     /// Sample times `t_k = k h` in seconds, starting at 0.
     ///
     /// ```
@@ -98,12 +106,64 @@ impl Response {
     /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
     /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
     /// let r = simulate::lsim(&sys, &DMatrix::from_element(1, 2, 1.0), None)?;
-    /// assert_eq!(r.output(0), Some(vec![0.0, 1.0]));
-    /// assert_eq!(r.output(1), None);
+    /// assert_eq!(r.output_at(0), Some(vec![0.0, 1.0]));
+    /// assert_eq!(r.output_at(1), None);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
-    pub fn output(&self, index: usize) -> Option<Vec<f64>> {
+    pub fn output_at(&self, index: usize) -> Option<Vec<f64>> {
         (index < self.outputs.nrows()).then(|| self.outputs.row(index).iter().copied().collect())
+    }
+
+    /// The output named `name` (the simulated system's
+    /// [`output_names`](crate::StateSpace::output_names)) as a vector over time.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownName`] with `kind: "output"` and the known names for a
+    /// name the system does not have.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::{Error, StateSpace, simulate};
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = StateSpace::new_discrete(
+    ///     DMatrix::from_element(1, 1, 0.5),
+    ///     DMatrix::from_element(1, 1, 1.0),
+    ///     DMatrix::from_column_slice(2, 1, &[1.0, -1.0]),
+    ///     DMatrix::zeros(2, 1),
+    ///     0.1,
+    /// )?
+    /// .with_output_names(["height", "travel"])?;
+    /// let r = simulate::lsim(&sys, &DMatrix::from_element(1, 2, 1.0), None)?;
+    /// assert_eq!(r.output("travel")?, [0.0, -1.0]);
+    /// assert_eq!(r.output_names(), ["height", "travel"]);
+    /// assert!(matches!(r.output("speed"), Err(Error::UnknownName { kind: "output", .. })));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn output(&self, name: &str) -> Result<Vec<f64>> {
+        match self.output_names.iter().position(|n| n == name) {
+            Some(i) => Ok(self.outputs.row(i).iter().copied().collect()),
+            None => Err(Error::UnknownName {
+                kind: "output",
+                name: name.to_owned(),
+                known: self.output_names.clone(),
+            }),
+        }
+    }
+
+    /// The names of the outputs, in row order.
+    ///
+    /// ```
+    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
+    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
+    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?.with_output_names(["y"])?;
+    /// assert_eq!(simulate::lsim(&sys, &DMatrix::zeros(1, 2), None)?.output_names(), ["y"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn output_names(&self) -> &[String] {
+        &self.output_names
     }
 
     /// Number of samples `N`.

@@ -181,6 +181,66 @@ impl StateSpace {
         self.state_feedback(&full)
     }
 
+    /// [`state_feedback_on`](Self::state_feedback_on) with the fed-back
+    /// inputs also as outputs, named as the inputs and appended after the
+    /// system's own: output `u_i = -K_i x + v_i`, the control effort of the
+    /// closed loop (what the actuator delivers), to simulate or analyse with
+    /// the other outputs.
+    ///
+    /// # Errors
+    ///
+    /// As [`state_feedback_on`](Self::state_feedback_on), and
+    /// [`Error::InvalidArgument`] with `name: "output_names"` when an input
+    /// to expose has the name of an existing output.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::StateSpace;
+    /// use nalgebra::DMatrix;
+    ///
+    /// let sys = StateSpace::new(
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+    ///     DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, 1.0]),
+    ///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+    ///     DMatrix::zeros(1, 2),
+    /// )?
+    /// .with_names(["x", "v"], ["u", "w"], ["position"])?;
+    /// let k = DMatrix::from_row_slice(1, 2, &[4.0, 2.0]);
+    /// let closed = sys.state_feedback_on_with_inputs(&["u"], &k)?;
+    /// assert_eq!(closed.output_names(), ["position", "u"]);
+    /// assert_eq!(closed.c.row(1), DMatrix::from_row_slice(1, 2, &[-4.0, -2.0]).row(0));
+    /// assert_eq!(closed.d.row(1), DMatrix::from_row_slice(1, 2, &[1.0, 0.0]).row(0));
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn state_feedback_on_with_inputs(
+        &self,
+        inputs: &[&str],
+        k: &DMatrix<f64>,
+    ) -> Result<StateSpace> {
+        let closed = self.state_feedback_on(inputs, k)?;
+        let rows = names::positions("input", &self.names().inputs, inputs)?;
+        let (p, n, m) = (closed.n_outputs(), closed.n_states(), closed.n_inputs());
+        let extra = inputs.len();
+        let mut c = DMatrix::zeros(p + extra, n);
+        let mut d = DMatrix::zeros(p + extra, m);
+        c.rows_mut(0, p).copy_from(&closed.c);
+        d.rows_mut(0, p).copy_from(&closed.d);
+        for (i, &row) in rows.iter().enumerate() {
+            c.row_mut(p + i).copy_from(&(-k.row(i)));
+            d[(p + i, row)] = 1.0;
+        }
+        let mut names = closed.names().clone();
+        names.outputs.extend(inputs.iter().map(|s| (*s).to_owned()));
+        if let Some(dup) = names::first_duplicate(&names.outputs) {
+            return Err(Error::InvalidArgument {
+                name: "output_names",
+                reason: format!("input `{dup}` has the name of an output"),
+            });
+        }
+        closed.rebuilt(closed.a.clone(), closed.b.clone(), c, d, names)
+    }
+
     /// The same system in the state coordinates `z` with `x = T z`:
     /// `(T^-1 A T, T^-1 B, C T, D)`. Poles, zeros and the transfer matrix are
     /// unchanged, and so are the input and output names; the new states are
