@@ -137,7 +137,10 @@ pub enum Error {
     /// An output or realization would need a derivative of an input (not proper).
     #[error("not proper: {reason}")]
     NotProper {
-        /// Which output and why.
+        /// Every output that needs the rate `w'` (empty when the refusal is
+        /// not about outputs).
+        outputs: Vec<String>,
+        /// Which output and why, and where such outputs are available.
         reason: String,
     },
     /// A request that is well formed but outside what the algorithm supports.

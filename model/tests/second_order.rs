@@ -249,9 +249,12 @@ fn acceleration_under_damper_coupled_base_motion_is_not_proper() {
         .with_outputs(["x", "v", "accel", "rel"], four_outputs())
         .unwrap();
     let err = sys.proper().unwrap_err();
-    let Error::NotProper { reason } = &err else {
+    let Error::NotProper { outputs, reason } = &err else {
         panic!("expected NotProper, got {err:?}")
     };
+    // the acceleration only: x, v and the relative displacement are proper
+    assert_eq!(outputs, &["accel"]);
+    assert!(reason.contains("physical()"), "{reason}");
     assert!(reason.contains("`accel`"), "{reason}");
     assert!(reason.contains("`w`"), "{reason}");
     assert!(reason.contains("damper"), "{reason}");
@@ -269,9 +272,10 @@ fn damper_force_across_the_base_is_not_proper() {
         .with_outputs(["damper_force"], out)
         .unwrap();
     let err = sys.proper().unwrap_err();
-    let Error::NotProper { reason } = &err else {
+    let Error::NotProper { outputs, reason } = &err else {
         panic!("expected NotProper, got {err:?}")
     };
+    assert_eq!(outputs, &["damper_force"]);
     assert!(reason.contains("`damper_force`"), "{reason}");
 }
 

@@ -76,6 +76,54 @@ impl<const N: usize, const M: usize, const P: usize> FixedStateSpace<N, M, P> {
             dynamic(&self.d),
         )
     }
+
+    /// [`to_dynamic`](Self::to_dynamic) with the signal names a fixed
+    /// system does not carry: for a generated model's
+    /// `proper_state_space()`, the model's
+    /// [`proper_input_names`](crate::SecondOrderModel::proper_input_names)
+    /// and its `PROPER_OUTPUTS` (the outputs the const realization keeps; the
+    /// trait's [`proper`](crate::SecondOrderModel::proper) names everything
+    /// too, and refuses outputs that need `w'`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`](crate::Error::InvalidArgument) for a list
+    /// of the wrong length or with a repeated name, as
+    /// [`StateSpace::with_names`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::FixedStateSpace;
+    /// use nalgebra::SMatrix;
+    ///
+    /// let sys = FixedStateSpace::<1, 1, 1> {
+    ///     a: SMatrix::<f64, 1, 1>::new(-1.0),
+    ///     b: SMatrix::<f64, 1, 1>::new(1.0),
+    ///     c: SMatrix::<f64, 1, 1>::new(2.0),
+    ///     d: SMatrix::<f64, 1, 1>::new(0.0),
+    /// };
+    /// let named = sys.to_dynamic_named(["x"], ["w"], ["y"])?;
+    /// assert_eq!((named.input_names(), named.output_names()), (&["w".to_owned()][..], &["y".to_owned()][..]));
+    /// assert!(sys.to_dynamic_named(["x"], ["w", "u"], ["y"]).is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn to_dynamic_named<S, I, O>(
+        &self,
+        states: S,
+        inputs: I,
+        outputs: O,
+    ) -> crate::Result<StateSpace>
+    where
+        S: IntoIterator,
+        S::Item: Into<String>,
+        I: IntoIterator,
+        I::Item: Into<String>,
+        O: IntoIterator,
+        O::Item: Into<String>,
+    {
+        self.to_dynamic().with_names(states, inputs, outputs)
+    }
 }
 
 /// A second-order model `M q'' + C q' + K q = -Kw w - Cw w' + Fu u` with

@@ -231,10 +231,14 @@ pub trait SecondOrderModel {
     /// # Errors
     ///
     /// As [`SecondOrderModel::physical`], and
-    /// [`Error::NotProper`](crate::Error::NotProper) naming the first output
-    /// whose `w'` coefficient `Dwd - Ca M^-1 Cw` does not vanish (an
-    /// acceleration under damper-coupled base motion, a damper force across a
-    /// prescribed motion): a step in `w` would put an impulse on it.
+    /// [`Error::NotProper`](crate::Error::NotProper) listing in `outputs`
+    /// every output whose `w'` coefficient `Dwd - Ca M^-1 Cw` does not vanish
+    /// (an acceleration under damper-coupled base motion, a damper force
+    /// across a prescribed motion: a step in `w` would put an impulse on
+    /// it), its `reason` explaining the first and pointing to
+    /// [`physical`](SecondOrderModel::physical), which has them all (as
+    /// have [`ride_rms`](crate::comfort::ride_rms) and a simulation of the
+    /// physical realization).
     ///
     /// # Examples
     ///
@@ -258,7 +262,7 @@ pub trait SecondOrderModel {
     /// let mut acceleration = OutputMap::zeros(1, 1, 1, 0);
     /// acceleration.a[(0, 0)] = 1.0;
     /// let err = base.with_outputs(["acc"], acceleration)?.proper().unwrap_err();
-    /// assert!(matches!(err, Error::NotProper { .. }));
+    /// assert!(matches!(err, Error::NotProper { outputs, .. } if outputs == ["acc"]));
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     fn proper(&self) -> Result<StateSpace> {

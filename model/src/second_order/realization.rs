@@ -150,31 +150,39 @@ fn state_names(model: &CheckedModel, rate: impl Fn(&str) -> String) -> Vec<Strin
         .collect()
 }
 
-/// Fails with [`Error::NotProper`] on the first output whose net `w'`
-/// coefficient `Dwd - Ca G` does not vanish.
+/// Fails with [`Error::NotProper`] listing every output whose net `w'`
+/// coefficient `Dwd - Ca G` does not vanish, explained on the first.
 fn refuse_improper(model: &CheckedModel, g: &DMatrix<f64>) -> Result<()> {
     let out = &model.out;
     let through_acceleration = &out.a * g;
     let scale = out.a.abs() * g.abs() + out.wd.abs();
+    let mut first = None;
+    let mut outputs = Vec::new();
     for i in 0..out.n_outputs() {
         for j in 0..g.ncols() {
             let net = out.wd[(i, j)] - through_acceleration[(i, j)];
             if net.abs() > IMPROPER_TOLERANCE * scale[(i, j)] {
-                return Err(improper(
-                    model,
-                    i,
-                    j,
-                    through_acceleration[(i, j)].abs() > 0.0,
-                ));
+                first.get_or_insert((i, j, through_acceleration[(i, j)].abs() > 0.0));
+                outputs.push(model.output_names.get(i).cloned().unwrap_or_default());
+                break;
             }
         }
     }
-    Ok(())
+    match first {
+        None => Ok(()),
+        Some((i, j, via)) => Err(improper(model, i, j, via, outputs)),
+    }
 }
 
 /// The error for output `output` that depends on the rate of displacement
 /// input `input`, saying why and what to use instead.
-fn improper(model: &CheckedModel, output: usize, input: usize, via_acceleration: bool) -> Error {
+fn improper(
+    model: &CheckedModel,
+    output: usize,
+    input: usize,
+    via_acceleration: bool,
+    outputs: Vec<String>,
+) -> Error {
     let output = model.output_names.get(output).map_or("?", String::as_str);
     let input = model.w_names.get(input).map_or("?", String::as_str);
     let why = if via_acceleration {
@@ -182,11 +190,19 @@ fn improper(model: &CheckedModel, output: usize, input: usize, via_acceleration:
     } else {
         "it contains the rate w' directly (for instance a force across a damper attached to the prescribed motion)"
     };
+    let all = outputs
+        .iter()
+        .map(|o| format!("`{o}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
     Error::NotProper {
         reason: format!(
             "output `{output}` depends on the rate of displacement input `{input}`: {why}; \
              a step in `{input}` would put an impulse on it, which the proper realization \
-             (inputs [w; u]) cannot represent; use the physical realization (inputs [w; w'; u])"
+             (inputs [w; u]) cannot represent; the outputs that need w' ({all}) are in \
+             physical() (inputs [w; w'; u]), and ride_rms and simulation of the physical \
+             realization take them"
         ),
+        outputs,
     }
 }
