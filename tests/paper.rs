@@ -13,7 +13,9 @@ mod seat;
 #[path = "../examples/paper/vehicle.rs"]
 mod vehicle;
 
-use lumped::models::{CrewSeat, RoadBump, VehicleCrew};
+use lumped::models::{
+    CrewSeat, PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, VehicleCrew, paper_bump,
+};
 use lumped::nalgebra::Complex;
 use lumped::{Result, SecondOrderModel};
 
@@ -202,20 +204,40 @@ fn stiffness_follows_the_topology_not_the_printed_pitch_equation() {
 
 #[test]
 fn road_bump_constants_match_the_paper() {
-    let bump = RoadBump::PAPER;
     let v = VehicleCrew::DEFAULT;
-    assert!(close(bump.omega(), 17.45, 5e-3));
-    assert!(close(bump.delay(v.l1 + v.l2), 0.45, 5e-3));
-    assert!(close(
-        bump.omega() * bump.duration(),
-        4.0 * std::f64::consts::PI,
-        1e-12
-    )); // two bumps
+    let bump = paper_bump(v.l1 + v.l2);
+    let omega = 2.0 * std::f64::consts::PI * PAPER_BUMP_SPEED / PAPER_BUMP_LENGTH;
+    assert!(close(omega, 17.45, 5e-3));
+    assert!(close(bump.delay(&bump.wheels()[1]), 0.45, 5e-3));
+    // two bumps: the front wheel's road is A/2 (1 - cos omega t) up to 4 pi / omega
+    let times: Vec<f64> = (0..=100).map(|k| k as f64 * 0.01).collect();
+    let z = bump.event_displacements(&times).unwrap();
+    let rate = bump.event_rates(&times).unwrap();
+    for (k, &t) in times.iter().enumerate() {
+        let inside = omega * t <= 4.0 * std::f64::consts::PI;
+        let (za, ra) = if inside {
+            (
+                PAPER_BUMP_HEIGHT / 2.0 * (1.0 - (omega * t).cos()),
+                PAPER_BUMP_HEIGHT / 2.0 * omega * (omega * t).sin(),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        assert!(
+            (z[0][k] - za).abs() < 1e-12 && (rate[0][k] - ra).abs() < 1e-11,
+            "{t}"
+        );
+    }
 }
 
 #[test]
 fn bump_responses_are_largest_at_the_body_parts() -> Result<()> {
-    let record = vehicle::bump_response(&VehicleCrew::DEFAULT, &RoadBump::PAPER, 10.0, 1e-3)?;
+    let record = vehicle::bump_response(
+        &VehicleCrew::DEFAULT,
+        &paper_bump(VehicleCrew::DEFAULT.l1 + VehicleCrew::DEFAULT.l2),
+        10.0,
+        1e-3,
+    )?;
     let stats = vehicle::peak_rms(
         &record,
         &[

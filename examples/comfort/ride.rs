@@ -15,7 +15,7 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use lumped::comfort::Weighting;
-use lumped::models::RoadBump;
+use lumped::models::{PAPER_BUMP_SPEED, paper_bump};
 use lumped::nalgebra::{Complex, DMatrix};
 use lumped::road::{Iso8608, Profile};
 use lumped::simulate;
@@ -245,8 +245,13 @@ impl RoadRecord {
 
 /// The paper's bump (Section 3) under both wheels.
 pub fn bump(sys: &StateSpace, wheelbase: f64, duration: f64) -> Result<Record> {
-    let b = RoadBump::PAPER;
-    RoadRecord::new(|t| b.displacement(t), wheelbase, b.speed, duration).simulate(sys)
+    let b = paper_bump(0.0);
+    let front = |t: f64| {
+        b.event_displacements(&[t]).map_or(0.0, |z| {
+            z.first().and_then(|w| w.first()).copied().unwrap_or(0.0)
+        })
+    };
+    RoadRecord::new(front, wheelbase, PAPER_BUMP_SPEED, duration).simulate(sys)
 }
 
 /// A random road of `class` at `speed` (profile 0.02-5 cycle/m, 0.01 cycle/m apart, seed

@@ -2,8 +2,9 @@
 //! the road-bump response. Computations only; printing is in `main.rs`.
 
 use lumped::SecondOrderModel;
-use lumped::models::{RoadBump, VehicleCrew};
+use lumped::models::VehicleCrew;
 use lumped::nalgebra::{Complex, DMatrix};
+use lumped::road::RoadEvents;
 use lumped::simulate::{self, InputHold};
 use lumped::{Error, Result, modal};
 
@@ -273,35 +274,29 @@ pub struct BumpRecord {
     pub names: Vec<String>,
 }
 
-/// Response of `model` to `bump` under the front wheel (input `a1`) and the
-/// same bump `(l1 + l2) / V` later under the rear wheel (`a2`), sampled
-/// exactly at `h` with the road and its rate held linearly between samples.
+/// Response of `model` to the road events `bump` under its wheels (inputs
+/// `a1`, `a2` and their rates `a1'`, `a2'`), sampled exactly at `h` with the
+/// road and its rate held linearly between samples.
 pub fn bump_response(
     model: &VehicleCrew,
-    bump: &RoadBump,
+    bump: &RoadEvents,
     duration: f64,
     h: f64,
 ) -> Result<BumpRecord> {
     let sys = model.physical()?;
-    let alpha = bump.delay(model.l1 + model.l2);
     let samples = (duration / h).round() as usize + 1;
+    let times: Vec<f64> = (0..samples).map(|k| k as f64 * h).collect();
+    let (z, rate) = (bump.event_displacements(&times)?, bump.event_rates(&times)?);
     // each physical input by name: the road under either wheel and its rate
     let mut u = DMatrix::zeros(sys.n_inputs(), samples);
-    let signals = [
-        ("a1", 0.0, false),
-        ("a2", alpha, false),
-        ("a1'", 0.0, true),
-        ("a2'", alpha, true),
-    ];
-    for (name, delay, is_rate) in signals {
-        let row = sys.input_index(name)?;
+    for (i, wheel) in bump.wheels().iter().enumerate() {
+        let (row, rate_row) = (
+            sys.input_index(&wheel.input)?,
+            sys.input_index(&format!("{}'", wheel.input))?,
+        );
         for k in 0..samples {
-            let t = k as f64 * h - delay;
-            u[(row, k)] = if is_rate {
-                bump.rate(t)
-            } else {
-                bump.displacement(t)
-            };
+            u[(row, k)] = z[i][k];
+            u[(rate_row, k)] = rate[i][k];
         }
     }
     let response = simulate::lsim_continuous(&sys, &u, h, None, InputHold::Linear)?;

@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use lumped::SecondOrderModel;
-use lumped::models::{RoadBump, VehicleCrew};
+use lumped::models::{
+    PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, VehicleCrew, paper_bump,
+};
 
 use crate::plots::{self, Chart, Curve};
 use crate::table::{Table, title};
@@ -181,21 +183,21 @@ fn bounce_damping_ratio(v: &VehicleCrew) -> f64 {
 // ---------------------------------------------------------------- road bump
 
 pub fn print_bump(dir: &Path, vehicle: &VehicleCrew) -> AnyResult<Vec<PathBuf>> {
-    let bump = RoadBump::PAPER;
+    let bump = paper_bump(vehicle.l1 + vehicle.l2);
+    let (height, length, speed) = (PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED);
     title("3. Road bump, Table 3 as printed");
     println!(
-        "  a(t) = A/2 (1 - cos w t), 0 <= t <= 2 lambda/V: A = {} m, lambda = {} m, V = {} m/s",
-        bump.height, bump.wavelength, bump.speed
+        "  a(t) = A/2 (1 - cos w t), 0 <= t <= 2 lambda/V: A = {height} m, lambda = {length} m, V = {speed} m/s"
     );
     println!(
         "  w = 2 pi V / lambda = {:.4} rad/s (paper 17.45), window {:.4} s = two bumps of {} m,",
-        bump.omega(),
-        bump.duration(),
-        bump.wavelength
+        2.0 * std::f64::consts::PI * speed / length,
+        2.0 * length / speed,
+        length
     );
     println!(
         "  front wheel (a1) first, rear wheel (a2) alpha = (l1 + l2)/V = {:.4} s later (paper 0.45).",
-        bump.delay(vehicle.l1 + vehicle.l2)
+        bump.delay(&bump.wheels()[1])
     );
     let record = vehicle::bump_response(vehicle, &bump, BUMP_RECORD.0, BUMP_RECORD.1)?;
     let stats = vehicle::peak_rms(&record, &BODY);

@@ -339,3 +339,59 @@ mod ride_psd_extremes {
         );
     }
 }
+
+#[test]
+fn event_rates_are_the_time_derivative_of_the_heights() {
+    let speed = 7.0;
+    let road = RoadEvents::new(speed)
+        .wheel_at("front", 0.0)
+        .wheel_at("rear", 2.1)
+        .event(RoadEvent::Cosine {
+            height: 0.1,
+            length: 3.0,
+            start: 1.0,
+        })
+        .event(RoadEvent::HalfSine {
+            height: 0.05,
+            length: 2.0,
+            start: 6.0,
+        })
+        .event(RoadEvent::Ramp {
+            height: 0.04,
+            length: 1.5,
+            start: 10.0,
+        });
+    // central differences at 1 µs, away from the ends of the events
+    let h = 1e-6;
+    let times: Vec<f64> = (1..200).map(|k| k as f64 * 0.01 + 0.0013).collect();
+    let rate = road.event_rates(&times).unwrap();
+    let plus: Vec<f64> = times.iter().map(|t| t + h).collect();
+    let minus: Vec<f64> = times.iter().map(|t| t - h).collect();
+    let (zp, zm) = (
+        road.event_displacements(&plus).unwrap(),
+        road.event_displacements(&minus).unwrap(),
+    );
+    let mut largest = 0.0_f64;
+    for w in 0..2 {
+        for k in 0..times.len() {
+            let numeric = (zp[w][k] - zm[w][k]) / (2.0 * h);
+            assert!(
+                (rate[w][k] - numeric).abs() < 1e-6,
+                "wheel {w}, t = {}",
+                times[k]
+            );
+            largest = largest.max(rate[w][k].abs());
+        }
+    }
+    // the cosine's steepest rate: V h/2 2π/L
+    assert!(
+        (largest - speed * 0.05 * 2.0 * PI / 3.0).abs() < 1e-3,
+        "{largest}"
+    );
+    // the rear wheel sees the front's rate 0.3 s later
+    let shifted: Vec<f64> = times.iter().map(|t| t + 0.3).collect();
+    let later = road.event_rates(&shifted).unwrap();
+    for k in 0..times.len() {
+        assert!((later[1][k] - rate[0][k]).abs() < 1e-9);
+    }
+}

@@ -26,6 +26,6 @@ mod tracked;
 mod vehicle_crew;
 
 pub use crew_seat::CrewSeat;
-pub use road_bump::RoadBump;
+pub use road_bump::{PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, paper_bump};
 pub use tracked::TrackedVehicleCrew;
 pub use vehicle_crew::{ActiveVehicleCrew, VehicleCrew};

@@ -104,6 +104,43 @@ impl RoadEvent {
         }
     }
 
+    /// The slope `dz/dx` of the road at distance `x` (m): the rate a wheel
+    /// at speed `V` sees is `V dz/dx`. Zero off the event and for a step
+    /// (whose jump is an impulse in the rate, which no sample can hold).
+    ///
+    /// ```
+    /// use lumped_model::road::RoadEvent;
+    /// use std::f64::consts::PI;
+    ///
+    /// let bump = RoadEvent::Cosine { height: 0.1, length: 2.0, start: 0.0 };
+    /// // steepest a quarter of the way in: h/2 * 2π/L
+    /// assert!((bump.slope_at(0.5) - 0.05 * PI).abs() < 1e-15);
+    /// assert_eq!(RoadEvent::Ramp { height: 0.2, length: 4.0, start: 0.0 }.slope_at(1.0), 0.05);
+    /// ```
+    pub fn slope_at(&self, x: f64) -> f64 {
+        match *self {
+            RoadEvent::Cosine {
+                height,
+                length,
+                start,
+            } => inside(x, start, length).map_or(0.0, |s| {
+                height / 2.0 * (2.0 * PI / length) * (2.0 * PI * s / length).sin()
+            }),
+            RoadEvent::HalfSine {
+                height,
+                length,
+                start,
+            } => inside(x, start, length)
+                .map_or(0.0, |s| height * PI / length * (PI * s / length).cos()),
+            RoadEvent::Step { .. } => 0.0,
+            RoadEvent::Ramp {
+                height,
+                length,
+                start,
+            } => inside(x, start, length).map_or(0.0, |_| height / length),
+        }
+    }
+
     fn checked(&self) -> Result<()> {
         let (height, length, start) = match *self {
             RoadEvent::Cosine {
@@ -539,6 +576,37 @@ impl RoadEvents {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn event_displacements(&self, times: &[f64]) -> Result<Vec<Vec<f64>>> {
+        self.sum_over_events(times, "heights", RoadEvent::height_at, 1.0)
+    }
+
+    /// The rate (m/s) of the deterministic events under each wheel at each
+    /// of `times` (s): `out[wheel][k] = V Σ slope at x = V t_k - position`
+    /// ([`RoadEvent::slope_at`]), the input `X'` of a physical realization.
+    ///
+    /// # Errors
+    ///
+    /// As [`RoadEvents::event_displacements`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::road::{RoadEvent, RoadEvents};
+    /// let road = RoadEvents::new(2.0).wheel_at("w", 0.0).event(RoadEvent::Ramp { height: 0.1, length: 1.0, start: 0.0 });
+    /// assert_eq!(road.event_rates(&[0.25, 1.0])?, vec![vec![0.2, 0.0]]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn event_rates(&self, times: &[f64]) -> Result<Vec<Vec<f64>>> {
+        self.sum_over_events(times, "rates", RoadEvent::slope_at, self.speed)
+    }
+
+    /// `factor Σ_events value(event, x)` under each wheel at each time.
+    fn sum_over_events(
+        &self,
+        times: &[f64],
+        what: &str,
+        value: fn(&RoadEvent, f64) -> f64,
+        factor: f64,
+    ) -> Result<Vec<Vec<f64>>> {
         self.checked()?;
         if let Some(t) = times.iter().find(|t| !t.is_finite()) {
             return Err(Error::InvalidArgument {
@@ -553,13 +621,13 @@ impl RoadEvents {
                     .iter()
                     .map(|t| {
                         let x = self.speed * (t - self.delay(w));
-                        let z: f64 = self.events.iter().map(|e| e.height_at(x)).sum();
+                        let z = factor * self.events.iter().map(|e| value(e, x)).sum::<f64>();
                         if z.is_finite() {
                             Ok(z)
                         } else {
                             Err(Error::Unsupported {
                                 reason: format!(
-                                    "the road events' heights under wheel `{}` at t = {t} s add up beyond f64::MAX",
+                                    "the road events' {what} under wheel `{}` at t = {t} s add up beyond f64::MAX",
                                     w.input
                                 ),
                             })
