@@ -142,3 +142,48 @@ fn improper_outputs_are_left_out_of_the_proper_realization() {
         ["bounce", "rear_travel", "rear_force", "pitch_acc", "rate"]
     );
 }
+
+#[test]
+fn outputs_that_need_the_road_rate_are_where_they_are_used() {
+    use lumped::comfort::{Weighting, ride_rms};
+    use lumped::road::{Iso8608, RoadInput};
+    use lumped::{Error, SecondOrderModel};
+
+    let body = Body::DEFAULT;
+    // proper() names every output that needs a1' and where they are
+    match body.proper() {
+        Err(Error::NotProper { outputs, reason }) => {
+            assert_eq!(outputs, ["tyre_force", "wheel_acc"]);
+            assert!(reason.contains("physical()"), "{reason}");
+        }
+        other => panic!("expected NotProper, got {other:?}"),
+    }
+    // ride analysis takes them (through the physical realization), and the
+    // physical realization as a plain state space (inputs a1, a2, a1', a2', f)
+    // gives the same value
+    let road = RoadInput::iso8608(Iso8608::C, 10.0)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", 2.0);
+    let physical = body.physical().unwrap();
+    let via_model = ride_rms(&body, &road, "wheel_acc", Some(Weighting::Wk)).unwrap();
+    let via_physical = ride_rms(&physical, &road, "wheel_acc", Some(Weighting::Wk)).unwrap();
+    assert!(
+        (via_model / via_physical - 1.0).abs() < 1e-10,
+        "{via_model} vs {via_physical}"
+    );
+    // the const proper realization, named, gives the proper outputs' values
+    let fixed = body.proper_state_space().unwrap();
+    let named = fixed
+        .to_dynamic_named(
+            (0..fixed.a.nrows()).map(|i| format!("x{i}")),
+            body.proper_input_names(),
+            Body::PROPER_OUTPUTS,
+        )
+        .unwrap();
+    let proper = ride_rms(&named, &road, "pitch_acc", Some(Weighting::Wk)).unwrap();
+    let reference = ride_rms(&body, &road, "pitch_acc", Some(Weighting::Wk)).unwrap();
+    assert!(
+        (proper / reference - 1.0).abs() < 1e-10,
+        "{proper} vs {reference}"
+    );
+}
