@@ -44,8 +44,8 @@ lumped::model! {
 
 fn truck() -> lumped::Result<f64> {
     let road = RoadInput::iso8608(Iso8608::D, 12.0)
-        .wheel("front", 0.0)
-        .wheel("rear", 2.9 / 12.0);
+        .wheel_at("front", 0.0)
+        .wheel_at("rear", 2.9);
     let o = Problem::new(Truck::DEFAULT)
         .vary("ks", 5_000.0, 150_000.0)
         .vary("cs", 100.0, 10_000.0)

@@ -18,7 +18,7 @@
 mod plots;
 
 use lumped::comfort::{Exposure, RunningRms, Weighting};
-use lumped::models::{RoadBump, VehicleCrew, VehicleCrewWithStops};
+use lumped::models::{VehicleCrew, VehicleCrewWithStops, paper_bump};
 use lumped::nalgebra::DMatrix;
 use lumped::road::{Iso8608, Profile};
 use lumped::simulate::{self, ContactKind, PiecewiseResponse};
@@ -40,14 +40,11 @@ const SEATS: [(&str, f64, f64); 2] = [
 
 /// The road inputs `[a1; a2]` of the paper's bump: the front wheel meets it
 /// at t = 0, the rear one `(l1 + l2) / V` later.
-fn bump_inputs(l: f64) -> DMatrix<f64> {
-    let bump = RoadBump::PAPER;
-    let delay = bump.delay(l);
+fn bump_inputs(l: f64) -> lumped::Result<DMatrix<f64>> {
     let len = (BUMP_SECONDS * FS) as usize + 1;
-    DMatrix::from_fn(2, len, |i, k| {
-        let t = k as f64 / FS;
-        bump.displacement(if i == 0 { t } else { t - delay })
-    })
+    let times: Vec<f64> = (0..len).map(|k| k as f64 / FS).collect();
+    let heights = paper_bump(l).event_displacements(&times)?;
+    Ok(DMatrix::from_fn(2, len, |i, k| heights[i][k]))
 }
 
 /// `[a1; a2]` over a class-`class` profile at `kmh`, the rear wheel
@@ -91,7 +88,7 @@ fn row(r: &PiecewiseResponse, impacts: usize) -> lumped::Result<Row> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let base = VehicleCrewWithStops::DEFAULT.with_suspension_values_swapped();
     let l = base.l1 + base.l2;
-    let mut cases: Vec<(String, DMatrix<f64>)> = vec![("paper's bump".to_owned(), bump_inputs(l))];
+    let mut cases: Vec<(String, DMatrix<f64>)> = vec![("paper's bump".to_owned(), bump_inputs(l)?)];
     for class in [Iso8608::C, Iso8608::D, Iso8608::E] {
         for kmh in [20.0, 40.0] {
             cases.push((

@@ -32,8 +32,8 @@ lumped::model! {
 }
 
 fn main() -> Result<(), lumped::Error> {
-    let road = RoadInput::iso8608(Iso8608::D, 12.0).wheel("front", 0.0);
-    let road = road.wheel("rear", 2.9 / 12.0);
+    let road = RoadInput::iso8608(Iso8608::D, 12.0).wheel_at("front", 0.0);
+    let road = road.wheel_at("rear", 2.9);
     let start = Instant::now();
     let optimum = Problem::new(Truck::DEFAULT)
         .vary("ks", 5_000.0, 150_000.0)

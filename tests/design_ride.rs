@@ -40,8 +40,8 @@ lumped::model! {
 
 fn road() -> RoadInput {
     RoadInput::iso8608(Iso8608::D, 12.0)
-        .wheel("front", 0.0)
-        .wheel("rear", 2.9 / 12.0)
+        .wheel_at("front", 0.0)
+        .wheel_at("rear", 2.9)
 }
 
 fn fixture() -> serde_json::Value {

@@ -191,8 +191,8 @@ fn the_no_std_controller_reproduces_the_runtime_closed_loop_simulation() {
     let response =
         simulate::lsim(&sys, &DMatrix::from_element(1, steps, 0.01), None).expect("lsim");
     let (t_ref, f_ref) = (
-        response.output(0).expect("travel"),
-        response.output(1).expect("force"),
+        response.output_at(0).expect("travel"),
+        response.output_at(1).expect("force"),
     );
     let (et, ef) = (max_relative(&travel, &t_ref), max_relative(&force, &f_ref));
     println!("f64 controller vs lsim: travel {et:.1e}, force {ef:.1e}");

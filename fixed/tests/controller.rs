@@ -39,7 +39,7 @@ fn converted_controller_reproduces_lsim_sample_by_sample() {
     for k in 0..steps {
         let u = ctrl.step(&[y[(0, k)], y[(1, k)]]);
         for (j, uj) in u.iter().enumerate() {
-            let want = reference.output(j).expect("output")[k];
+            let want = reference.output_at(j).expect("output")[k];
             worst = worst.max((uj - want).abs());
             scale = scale.max(want.abs());
         }
@@ -54,7 +54,7 @@ fn converted_controller_reproduces_lsim_sample_by_sample() {
     let mut worst32 = 0.0f64;
     for k in 0..steps {
         let u = ctrl32.step(&[y[(0, k)] as f32, y[(1, k)] as f32]);
-        let want = reference.output(0).expect("output")[k];
+        let want = reference.output_at(0).expect("output")[k];
         worst32 = worst32.max((f64::from(u[0]) - want).abs());
     }
     println!(

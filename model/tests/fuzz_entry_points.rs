@@ -18,7 +18,7 @@ use lumped_model::comfort::{self, Exposure, RunningRms, Weighting};
 use lumped_model::control;
 use lumped_model::metrics::{StepInfo, StepInfoSettings};
 use lumped_model::modal::{self, DampedMode, UndampedModes};
-use lumped_model::road::{Iso8608, Profile, RoadEvent, RoadInput};
+use lumped_model::road::{Iso8608, Profile, RoadEvent, RoadEvents, RoadInput};
 use lumped_model::simulate::{self, Response, StepSettings};
 use lumped_model::{
     Discretization, FeedbackSign, FrequencyResponse, OutputMap, Result, SecondOrderSystem,
@@ -604,7 +604,7 @@ proptest! {
         f in positive(),
         span in (positive(), positive(), positive()),
         height in prop_oneof![Just(1e308), Just(-f64::MAX), Just(0.1), Just(1e-300)],
-        delay in prop_oneof![Just(0.0), Just(0.3), Just(1e300)],
+        position in prop_oneof![Just(0.0), Just(0.3), Just(1e300)],
     ) {
         probe("Iso8608::psd", &(class, n), || class.psd(n))?;
         probe("Iso8608::temporal_psd", &(class, speed, f), || class.temporal_psd(speed, f))?;
@@ -621,11 +621,11 @@ proptest! {
         probe("Profile::shaped_samples", &(class, n, span.1), || {
             Profile::shaped_samples(class, n, span.1, 3, 1)
         })?;
-        let road = RoadInput::iso8608(class, speed).wheel("road", 0.0).wheel("rear", delay);
+        let road = RoadInput::iso8608(class, speed).wheel_at("road", 0.0).wheel_at("rear", position);
         probe("RoadInput::temporal_psd", &(class, speed, f), || road.temporal_psd(f))?;
-        let events = RoadInput::events(speed)
-            .wheel("road", 0.0)
-            .wheel("rear", delay)
+        let events = RoadEvents::new(speed)
+            .wheel_at("road", 0.0)
+            .wheel_at("rear", position)
             .event(RoadEvent::Step { height, start: 0.0 })
             .event(RoadEvent::Step { height, start: 0.0 })
             .event(RoadEvent::Cosine { height, length: span.0, start: 0.0 });
@@ -647,7 +647,7 @@ proptest! {
         f in proptest::collection::vec(positive(), 1..4),
         w in proptest::option::of(weighting()),
     ) {
-        let road = RoadInput::iso8608(class, speed).wheel("road", 0.0);
+        let road = RoadInput::iso8608(class, speed).wheel_at("road", 0.0);
         let input = (&body, class, speed, w);
         probe("comfort::ride_rms z", &input, || comfort::ride_rms(&body, &road, "z", w))?;
         probe("comfort::ride_rms acc", &input, || comfort::ride_rms(&body, &road, "acc", w))?;

@@ -121,7 +121,7 @@ pub trait Criterion<M: SecondOrderModel> {
 /// ```
 /// use lumped_model::design::{RideRms, RIDE_TOLERANCE};
 /// use lumped_model::road::{Iso8608, RoadInput};
-/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("w", 0.0);
+/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("w", 0.0);
 /// assert_eq!(RideRms::new(&road, "x").rule_tolerance(), RIDE_TOLERANCE);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -142,7 +142,7 @@ pub const RIDE_TOLERANCE: f64 = 1e-6;
 /// use lumped_model::design::RideRms;
 /// use lumped_model::road::{Iso8608, RoadInput};
 ///
-/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("front", 0.0);
+/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("front", 0.0);
 /// let travel = RideRms::new(&road, "seat_travel").at_most(0.02);
 /// assert_eq!(travel.limit_value(), Some(0.02));
 /// let comfort = RideRms::new(&road, "seat_acc").weighted(Weighting::Wk);
@@ -168,7 +168,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let r = RideRms::new(&road, "acc");
     /// assert_eq!((r.output(), r.weighting(), r.limit_value()), ("acc", None, None));
     /// # Ok::<(), lumped_model::Error>(())
@@ -193,7 +193,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").weighted(Weighting::Wk).weighting(), Some(Weighting::Wk));
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -210,7 +210,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "travel").at_most(0.01).limit_value(), Some(0.01));
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -227,7 +227,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").tolerance(1e-8).rule_tolerance(), 1e-8);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -244,7 +244,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").output(), "acc");
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -260,7 +260,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").weighting(), None);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -276,7 +276,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").limit_value(), None);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -292,7 +292,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").road(), &road);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -308,7 +308,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// assert_eq!(RideRms::new(&road, "acc").rule_tolerance(), 1e-6);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -324,7 +324,7 @@ impl RideRms {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::RideRms;
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// use lumped_model::design::Criterion;
     /// # use lumped_model::design::doc_support::Body;
     /// let mut r = RideRms::new(&road, "acc").weighted(Weighting::Wk);

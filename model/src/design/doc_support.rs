@@ -122,7 +122,7 @@ pub fn solved() -> Result<super::Optimum<Body>> {
     use super::{Problem, RideRms};
     use crate::comfort::Weighting;
     use crate::road::{Iso8608, RoadInput};
-    let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     Problem::new(Body::default())
         .vary("k", 5_000.0, 100_000.0)
         .vary("c", 100.0, 10_000.0)

@@ -77,7 +77,7 @@
 //! use lumped_model::road::{Iso8608, RoadInput};
 //! # use lumped_model::design::doc_support::Body;
 //!
-//! let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+//! let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
 //! let optimum = Problem::new(Body::default())
 //!     .vary("k", 5_000.0, 100_000.0)
 //!     .vary("c", 100.0, 10_000.0)
@@ -403,7 +403,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::{DesignError, Problem, RideRms};
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     /// let err = Problem::new(Body::default())
     ///     .vary("k", 100_000.0, 5_000.0) // inverted
     ///     .minimise(RideRms::new(&road, "acc"))
@@ -430,7 +430,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::{DesignError, Problem, RideRms};
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     /// let err = Problem::new(Body::default())
     ///     .vary("k", 5_000.0, 100_000.0)
     ///     .minimise(RideRms::new(&road, "travel").at_most(0.01)) // a constraint
@@ -453,7 +453,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::{DesignError, Problem, RideRms};
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     /// let err = Problem::new(Body::default())
     ///     .vary("k", 5_000.0, 100_000.0)
     ///     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
@@ -477,7 +477,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::{DesignError, Problem, RideRms};
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     /// let optimum = Problem::new(Body::default())
     ///     .vary("c", 100.0, 10_000.0)
     ///     .minimise(RideRms::new(&road, "acc").weighted(Weighting::Wk))
@@ -582,7 +582,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
     /// use lumped_model::comfort::Weighting;
     /// use lumped_model::design::{DesignError, Problem, RideRms};
     /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
     /// let optimum = Problem::new(Body::default())
     ///     .vary("k", 5_000.0, 100_000.0)
     ///     .vary("c", 100.0, 10_000.0)

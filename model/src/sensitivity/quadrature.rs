@@ -45,7 +45,7 @@ const DELAY_STEP: f64 = 4.0;
 /// use lumped_model::road::{Iso8608, RoadInput};
 /// use lumped_model::sensitivity::{MAX_LEVEL, SpectralRule};
 /// # use lumped_model::design::doc_support::Body;
-/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+/// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
 /// assert!(SpectralRule::new(&Body::default(), &road, MAX_LEVEL + 1).is_err());
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -90,7 +90,7 @@ pub const MAX_LEVEL: u32 = 7;
 /// let car = SecondOrderSystem::new(one(400.0), one(1500.0), one(20_000.0))?
 ///     .with_displacement_inputs(["road"], one(-20_000.0), one(-1500.0))?
 ///     .with_outputs(["acc"], acc)?;
-/// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+/// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("road", 0.0);
 /// let rule = SpectralRule::for_ride(&car, &road, &[("acc", Some(Weighting::Wk))], 1e-6)?;
 /// let exact = ride_rms(&car, &road, "acc", Some(Weighting::Wk))?;
 /// assert!((rule.rms(&car, "acc", Some(Weighting::Wk))? / exact - 1.0).abs() < 1e-6);
@@ -112,8 +112,8 @@ impl SpectralRule {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidArgument`] for a road without random profile, a
-    /// non-positive speed, a negative delay or a level above [`MAX_LEVEL`];
+    /// [`Error::InvalidArgument`] for a non-positive speed, a negative wheel
+    /// position or a level above [`MAX_LEVEL`];
     /// [`Error::UnknownName`] for a wheel that is not a displacement input
     /// of the model.
     ///
@@ -128,7 +128,7 @@ impl SpectralRule {
     /// let one = |v| DMatrix::from_element(1, 1, v);
     /// let car = SecondOrderSystem::new(one(400.0), one(1500.0), one(20_000.0))?
     ///     .with_displacement_inputs(["road"], one(-20_000.0), one(-1500.0))?;
-    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("road", 0.0);
     /// let coarse = SpectralRule::new(&car, &road, 0)?;
     /// let fine = SpectralRule::new(&car, &road, 1)?;
     /// assert!(fine.len() > coarse.len() * 3 / 2);
@@ -162,7 +162,7 @@ impl SpectralRule {
     /// let one = |v| DMatrix::from_element(1, 1, v);
     /// let car = SecondOrderSystem::new(one(400.0), one(1500.0), one(20_000.0))?
     ///     .with_displacement_inputs(["road"], one(-20_000.0), one(-1500.0))?;
-    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("road", 0.0);
     /// let wide = SpectralRule::with_band(&car, &road, 0, (1e-6, 1e5))?;
     /// assert_eq!(wide.band(), (1e-6, 1e5));
     /// assert!(wide.len() > SpectralRule::new(&car, &road, 0)?.len());
@@ -189,12 +189,6 @@ impl SpectralRule {
             });
         }
         road.checked()?;
-        if road.class().is_none() {
-            return Err(Error::InvalidArgument {
-                name: "road",
-                reason: "a spectral rule needs a random profile (RoadInput::iso8608)".to_owned(),
-            });
-        }
         let names = model.displacement_input_names();
         let n_inputs = names.len() + model.force_input_names().len();
         let mut wheels = Vec::with_capacity(road.wheels().len());
@@ -206,7 +200,7 @@ impl SpectralRule {
                     known: names.iter().map(|s| (*s).to_owned()).collect(),
                 });
             };
-            wheels.push((i, wheel.delay));
+            wheels.push((i, road.delay(wheel)));
         }
         let scale = 0.5f64.powi(level as i32);
         let steps = (
@@ -326,7 +320,7 @@ impl SpectralRule {
             let mut inputs = DVector::from_element(n_inputs, Complex::new(0.0, 0.0));
             for wheel in road.wheels() {
                 if let Some(i) = names.iter().position(|n| *n == wheel.input) {
-                    inputs[i] += Complex::from_polar(1.0, -omega * wheel.delay);
+                    inputs[i] += Complex::from_polar(1.0, -omega * road.delay(wheel));
                 }
             }
             let node = [SpectralNode {
@@ -397,7 +391,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert!(rule.nodes().iter().all(|n| n.omega > 0.0 && n.weight > 0.0));
     /// # Ok::<(), lumped_model::Error>(())
@@ -415,7 +409,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert_eq!(rule.len(), rule.nodes().len());
     /// # Ok::<(), lumped_model::Error>(())
@@ -433,7 +427,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert!(!rule.is_empty());
     /// # Ok::<(), lumped_model::Error>(())
@@ -451,7 +445,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert_eq!(rule.level(), 1);
     /// # Ok::<(), lumped_model::Error>(())
@@ -469,7 +463,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert_eq!(rule.band(), (1e-4, 1e3));
     /// # Ok::<(), lumped_model::Error>(())
@@ -487,7 +481,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert_eq!(rule.road(), &road);
     /// # Ok::<(), lumped_model::Error>(())
@@ -506,7 +500,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// let wk = rule.weights(Some(Weighting::Wk)).unwrap();
     /// assert_eq!(wk.len(), rule.len());
@@ -535,7 +529,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// let a = rule.rms(&Body::default(), "acc", Some(Weighting::Wk))?;
     /// assert!(a > 0.1 && a < 10.0);
@@ -570,7 +564,7 @@ impl SpectralRule {
     /// use lumped_model::road::{Iso8608, RoadInput};
     /// use lumped_model::sensitivity::SpectralRule;
     /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel("road", 0.0);
+    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
     /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
     /// assert!(rule.relative_error(&Body::default(), "acc", Some(Weighting::Wk))? < 1e-4);
     /// # Ok::<(), lumped_model::Error>(())
