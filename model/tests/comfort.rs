@@ -604,3 +604,68 @@ fn weighting_responses_are_finite_at_every_finite_frequency() {
         );
     }
 }
+
+/// Verdicts in words, and the health guidance from both readings of
+/// ISO 2631-1 Annex B: the more severe decides, and which one is said.
+#[test]
+fn verdicts_read_as_words_and_combine_both_health_readings() {
+    use lumped_model::comfort::{
+        ComfortReaction, DailyExposure, EuLevel, HealthGuidance, HealthZone,
+    };
+    let words: Vec<String> = ComfortReaction::ALL.iter().map(|r| r.to_string()).collect();
+    assert_eq!(
+        words,
+        [
+            "not uncomfortable",
+            "a little uncomfortable",
+            "fairly uncomfortable",
+            "uncomfortable",
+            "very uncomfortable",
+            "extremely uncomfortable"
+        ]
+    );
+    assert_eq!(
+        EuLevel::AboveLimit.to_string(),
+        "above the daily exposure limit value"
+    );
+    // a short shocky day: r.m.s. 0.8 m/s² for 1 h is below the zone
+    // (0.43 (8)^½ = 1.22 m/s² starts it) but a VDV of 20 is above its zone
+    let g = HealthGuidance::new(0.8, 1.0, 20.0).expect("valid");
+    assert_eq!(
+        (g.by_rms(), g.by_vdv(), g.zone()),
+        (
+            HealthZone::BelowCaution,
+            HealthZone::AboveCaution,
+            HealthZone::AboveCaution
+        )
+    );
+    assert_eq!(g.decided_by(), "VDV");
+    // and the other way round: a long steady day decided by the r.m.s.
+    let g = HealthGuidance::new(0.7, 8.0, 8.0).expect("valid");
+    assert_eq!((g.zone(), g.decided_by()), (HealthZone::Caution, "r.m.s."));
+    assert!(
+        g.to_string()
+            .starts_with("in the health guidance caution zone (by the r.m.s.; by the VDV: below")
+    );
+    // eVDV = 1.4 a_w T^1/4: 1 m/s² for 16 s gives 2.8 m/s^1.75
+    let e = DailyExposure::estimated_vdv(1.0, 16.0).expect("valid");
+    assert!((e - 2.8).abs() < 1e-15);
+    assert!(matches!(
+        DailyExposure::estimated_vdv(-1.0, 16.0),
+        Err(lumped_model::Error::InvalidArgument { name: "a_w", .. })
+    ));
+    assert!(matches!(
+        DailyExposure::daily_vdv(1.0, 0.0, 10.0),
+        Err(lumped_model::Error::InvalidArgument {
+            name: "record_seconds",
+            ..
+        })
+    ));
+    assert!(matches!(
+        DailyExposure::estimated_vdv(f64::MAX, 1e300),
+        Err(lumped_model::Error::Unsupported { .. })
+    ));
+    // repeating a record 16 times doubles its VDV
+    let d = DailyExposure::daily_vdv(3.0, 60.0, 960.0).expect("valid");
+    assert!((d - 6.0).abs() < 1e-14);
+}

@@ -1,6 +1,8 @@
 //! What a weighted value means: comfort reactions, health guidance, the EU
 //! daily exposure values, and the vector sum over axes.
 
+use std::fmt;
+
 use crate::{Error, Result, scale};
 
 /// Fails unless a daily exposure time lies in (0, 24] h.
@@ -123,8 +125,32 @@ impl ComfortReaction {
     }
 }
 
+/// The reaction in the words of ISO 2631-1:1997, C.2.3 ("a little
+/// uncomfortable"), for reports.
+///
+/// ```
+/// use lumped_model::comfort::ComfortReaction;
+///
+/// let words: Vec<String> = ComfortReaction::for_rms(0.9)?.iter().map(|r| r.to_string()).collect();
+/// assert_eq!(words, ["fairly uncomfortable", "uncomfortable"]);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl fmt::Display for ComfortReaction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            ComfortReaction::NotUncomfortable => "not uncomfortable",
+            ComfortReaction::ALittleUncomfortable => "a little uncomfortable",
+            ComfortReaction::FairlyUncomfortable => "fairly uncomfortable",
+            ComfortReaction::Uncomfortable => "uncomfortable",
+            ComfortReaction::VeryUncomfortable => "very uncomfortable",
+            ComfortReaction::ExtremelyUncomfortable => "extremely uncomfortable",
+        })
+    }
+}
+
 /// Where an exposure lies against the health guidance caution zone of
-/// ISO 2631-1:1997, Annex B (Figure B.1).
+/// ISO 2631-1:1997, Annex B (Figure B.1), ordered from the mildest; see
+/// [`HealthGuidance`] for the verdict from both readings.
 ///
 /// The 8 h bounds 0.43 and 0.86 m/s² are those of eq. (B.1) as the zone is
 /// usually quoted. They have not been checked against the printed Annex B:
@@ -144,7 +170,7 @@ impl ComfortReaction {
 /// assert_eq!(HealthZone::for_vdv(20.0)?, HealthZone::AboveCaution);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum HealthZone {
     /// Below the zone: health effects not clearly documented or observed.
     BelowCaution,
@@ -208,6 +234,126 @@ impl HealthZone {
     }
 }
 
+/// The zone in words, for reports.
+///
+/// ```
+/// use lumped_model::comfort::HealthZone;
+///
+/// assert_eq!(HealthZone::Caution.to_string(), "in the health guidance caution zone");
+/// ```
+impl fmt::Display for HealthZone {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            HealthZone::BelowCaution => "below the health guidance caution zone",
+            HealthZone::Caution => "in the health guidance caution zone",
+            HealthZone::AboveCaution => "above the health guidance caution zone",
+        })
+    }
+}
+
+/// The health guidance of ISO 2631-1:1997, Annex B, from both of its
+/// readings of one daily exposure: the weighted r.m.s. `a_w` over the daily
+/// exposure time against the zone of eq. (B.1), and the daily vibration dose
+/// value against its zone (B.3.2).
+///
+/// The two readings can place one day in different zones: the r.m.s. zone
+/// scales with `T^-½` and the VDV with `T^-¼`, and motion with shocks (a
+/// high crest factor) has a VDV well above the steady-vibration estimate,
+/// which the r.m.s. underestimates (6.2.1, 6.3.3). The verdict is the more severe of the two readings, and
+/// [`decided_by`](Self::decided_by) says which one it is: a report gives
+/// both, as 6.3.3 asks when the additional method applies.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::comfort::{DailyExposure, HealthGuidance, HealthZone};
+///
+/// // 0.4 m/s² over 8 h: below the r.m.s. zone; a VDV of 9 m/s^1.75 (shocks
+/// // raise it above 1.4 a_w T^1/4 = 7.2) puts the day in the caution zone
+/// let day = HealthGuidance::new(0.4, 8.0, 9.0)?;
+/// assert_eq!(day.by_rms(), HealthZone::BelowCaution);
+/// assert_eq!(day.by_vdv(), HealthZone::Caution);
+/// assert_eq!(day.zone(), HealthZone::Caution);
+/// assert_eq!(day.decided_by(), "VDV");
+/// assert_eq!(day.to_string(), "in the health guidance caution zone (by the VDV; by the r.m.s.: below the health guidance caution zone)");
+/// // steady vibration: the VDV estimated from the r.m.s. gives one verdict
+/// let steady = HealthGuidance::new(0.4, 8.0, DailyExposure::estimated_vdv(0.4, 8.0 * 3600.0)?)?;
+/// assert_eq!(steady.zone(), HealthZone::BelowCaution);
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HealthGuidance {
+    rms: HealthZone,
+    vdv: HealthZone,
+}
+
+impl HealthGuidance {
+    /// The guidance for a daily exposure to `a_w` (m/s², with the health
+    /// axis factors) for `hours` hours whose daily vibration dose value is
+    /// `vdv` (m/s^1.75; the VDV of the whole day, see
+    /// [`DailyExposure::daily_vdv`] for a record shorter than the day).
+    ///
+    /// # Errors
+    ///
+    /// As [`HealthZone::for_rms`] and [`HealthZone::for_vdv`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::{HealthGuidance, HealthZone};
+    ///
+    /// assert_eq!(HealthGuidance::new(1.0, 8.0, 20.0)?.zone(), HealthZone::AboveCaution);
+    /// assert!(HealthGuidance::new(1.0, 30.0, 20.0).is_err()); // more than a day
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn new(a_w: f64, hours: f64, vdv: f64) -> Result<Self> {
+        Ok(Self {
+            rms: HealthZone::for_rms(a_w, hours)?,
+            vdv: HealthZone::for_vdv(vdv)?,
+        })
+    }
+
+    /// The zone by the r.m.s. reading (eq. B.1).
+    pub fn by_rms(&self) -> HealthZone {
+        self.rms
+    }
+
+    /// The zone by the VDV reading (B.3.2).
+    pub fn by_vdv(&self) -> HealthZone {
+        self.vdv
+    }
+
+    /// The verdict: the more severe of the two readings.
+    pub fn zone(&self) -> HealthZone {
+        self.rms.max(self.vdv)
+    }
+
+    /// Which reading decides the verdict: `"r.m.s."`, `"VDV"`, or
+    /// `"r.m.s. and VDV"` when they agree.
+    pub fn decided_by(&self) -> &'static str {
+        match self.rms.cmp(&self.vdv) {
+            std::cmp::Ordering::Greater => "r.m.s.",
+            std::cmp::Ordering::Less => "VDV",
+            std::cmp::Ordering::Equal => "r.m.s. and VDV",
+        }
+    }
+}
+
+/// The verdict and, when the two readings disagree, the milder one.
+impl fmt::Display for HealthGuidance {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.rms.cmp(&self.vdv) {
+            std::cmp::Ordering::Equal => write!(f, "{} (by the r.m.s. and the VDV)", self.rms),
+            std::cmp::Ordering::Greater => {
+                write!(f, "{} (by the r.m.s.; by the VDV: {})", self.rms, self.vdv)
+            }
+            std::cmp::Ordering::Less => {
+                write!(f, "{} (by the VDV; by the r.m.s.: {})", self.vdv, self.rms)
+            }
+        }
+    }
+}
+
 /// Where a daily exposure lies against Directive 2002/44/EC of the European
 /// Parliament and Council (whole-body vibration), Article 3(2).
 ///
@@ -237,6 +383,25 @@ pub enum EuLevel {
     AboveLimit,
 }
 
+/// The level in words, for reports.
+///
+/// ```
+/// use lumped_model::comfort::EuLevel;
+///
+/// assert_eq!(EuLevel::AboveAction.to_string(), "at or above the daily exposure action value, below the limit value");
+/// ```
+impl fmt::Display for EuLevel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            EuLevel::BelowAction => "below the daily exposure action value",
+            EuLevel::AboveAction => {
+                "at or above the daily exposure action value, below the limit value"
+            }
+            EuLevel::AboveLimit => "above the daily exposure limit value",
+        })
+    }
+}
+
 /// Daily exposure action value `A(8)` (m/s²), Directive 2002/44/EC, Art. 3(2)(b).
 pub const EU_ACTION_A8: f64 = 0.5;
 /// Daily exposure limit value `A(8)` (m/s²), Directive 2002/44/EC, Art. 3(2)(a).
@@ -260,6 +425,74 @@ impl DailyExposure {
         checked_value("a_w", a_w)?;
         checked_hours(hours)?;
         representable("A(8)", a_w * (hours / 8.0).sqrt(), a_w > 0.0)
+    }
+
+    /// The estimated vibration dose value `eVDV = 1.4 a_w T^¼` (m/s^1.75) of
+    /// an exposure to the weighted r.m.s. `a_w` (m/s²) for `seconds`
+    /// (BS 6841:1987; M. J. Griffin, Handbook of Human Vibration, 1990): the
+    /// VDV of steady, Gaussian-like vibration. Motion with shocks has a larger measured VDV
+    /// ([`Exposure::vdv`](super::Exposure::vdv)), which is then the one to use.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`] unless `a_w` and `seconds` are finite and
+    /// non-negative; [`Error::Unsupported`] when the value overflows.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::DailyExposure;
+    ///
+    /// // 0.5 m/s² for 8 h: 1.4 * 0.5 * 28800^1/4 = 9.1 m/s^1.75
+    /// let evdv = DailyExposure::estimated_vdv(0.5, 8.0 * 3600.0)?;
+    /// assert!((evdv - 0.7 * 28800f64.powf(0.25)).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn estimated_vdv(a_w: f64, seconds: f64) -> Result<f64> {
+        checked_value("a_w", a_w)?;
+        checked_value("seconds", seconds)?;
+        representable(
+            "estimated VDV",
+            1.4 * a_w * seconds.sqrt().sqrt(),
+            a_w > 0.0 && seconds > 0.0,
+        )
+    }
+
+    /// The daily VDV of a record of `record_seconds` whose VDV is `vdv`,
+    /// repeated over a daily exposure of `day_seconds`:
+    /// `vdv (day / record)^¼` (the fourth powers of the VDV add over the day).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidArgument`] unless `vdv` is finite and non-negative and
+    /// both durations are positive and finite; [`Error::Unsupported`] when
+    /// the value overflows.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::comfort::DailyExposure;
+    ///
+    /// // 10 min measured with VDV 4 m/s^1.75, repeated over 8 h (48 times)
+    /// let day = DailyExposure::daily_vdv(4.0, 600.0, 8.0 * 3600.0)?;
+    /// assert!((day - 4.0 * 48f64.powf(0.25)).abs() < 1e-12);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn daily_vdv(vdv: f64, record_seconds: f64, day_seconds: f64) -> Result<f64> {
+        checked_value("vdv", vdv)?;
+        for (name, t) in [
+            ("record_seconds", record_seconds),
+            ("day_seconds", day_seconds),
+        ] {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(Error::InvalidArgument {
+                    name,
+                    reason: format!("must be positive and finite, got {t}"),
+                });
+            }
+        }
+        let ratio = (day_seconds / record_seconds).sqrt().sqrt();
+        representable("daily VDV", vdv * ratio, vdv > 0.0)
     }
 
     fn level(value: f64, action: f64, limit: f64) -> EuLevel {

@@ -20,7 +20,7 @@ pub use exposure::{
 pub use guidance::{
     AxisFactors, CAUTION_RMS_8H_LOWER, CAUTION_RMS_8H_UPPER, CAUTION_VDV_LOWER, CAUTION_VDV_UPPER,
     ComfortReaction, DailyExposure, EU_ACTION_A8, EU_ACTION_VDV, EU_LIMIT_A8, EU_LIMIT_VDV,
-    EuLevel, HealthZone,
+    EuLevel, HealthGuidance, HealthZone,
 };
 pub use iso8041::{SawtoothBurst, ToneBurst};
 pub use spectral::{RideChannel, RideSystem, WheelColumns, ride_psd, ride_rms};
