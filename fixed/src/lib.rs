@@ -52,6 +52,8 @@ mod controller;
 mod dare;
 mod design;
 mod mat;
+#[doc(hidden)]
+pub mod pade;
 mod stable;
 mod zoh;
 
