@@ -466,28 +466,11 @@ fn sampling_rate() -> impl Strategy<Value = f64> {
 }
 
 fn class() -> impl Strategy<Value = Iso8608> {
-    prop_oneof![
-        Just(Iso8608::A),
-        Just(Iso8608::B),
-        Just(Iso8608::C),
-        Just(Iso8608::D),
-        Just(Iso8608::E),
-        Just(Iso8608::F),
-        Just(Iso8608::G),
-        Just(Iso8608::H),
-    ]
+    proptest::sample::select(Iso8608::ALL.to_vec())
 }
 
 fn weighting() -> impl Strategy<Value = Weighting> {
-    prop_oneof![
-        Just(Weighting::Wb),
-        Just(Weighting::Wc),
-        Just(Weighting::Wd),
-        Just(Weighting::We),
-        Just(Weighting::Wf),
-        Just(Weighting::Wj),
-        Just(Weighting::Wk),
-    ]
+    proptest::sample::select(Weighting::ALL.to_vec())
 }
 
 /// Positive quantities from the ordinary to the absurd (speeds, spatial
