@@ -377,3 +377,199 @@ fn a_step_that_does_not_resolve_a_contact_regime_is_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The controller of `make_endstop_loop_fixtures.py`: `z+ = y`,
+/// `u = KP y + KD (y - z) / ts`, input `travel`, output `u`.
+fn travel_controller(fx: &serde_json::Value) -> lumped_model::StateSpace {
+    let (kp, kd, ts) = (
+        fx["kp"].as_f64().unwrap(),
+        fx["kd"].as_f64().unwrap(),
+        fx["ts"].as_f64().unwrap(),
+    );
+    lumped_model::StateSpace::new_discrete(
+        DMatrix::zeros(1, 1),
+        DMatrix::from_element(1, 1, 1.0),
+        DMatrix::from_element(1, 1, -kd / ts),
+        DMatrix::from_element(1, 1, kp + kd / ts),
+        ts,
+    )
+    .unwrap()
+    .with_input_names(["travel"])
+    .unwrap()
+    .with_output_names(["u"])
+    .unwrap()
+}
+
+#[test]
+fn a_sampled_loop_with_stops_matches_solve_ivp_updated_at_the_samples() {
+    let fx = fixture("endstop_loop.json");
+    let sys = fixture_seat(&fx);
+    let ts = fx["ts"].as_f64().unwrap();
+    let k = travel_controller(&fx);
+    let r = simulate::piecewise_loop(&sys, ts, &matrix(&fx["inputs"]), &k, &["travel"], &["u"])
+        .unwrap();
+    let want_events = fx["events"].as_array().unwrap();
+    assert_eq!(want_events.len(), 20);
+    assert_eq!(r.events().len(), want_events.len(), "{:#?}", r.events());
+    let mut worst_time = 0.0_f64;
+    for (got, want) in r.events().iter().zip(want_events) {
+        assert_eq!(got.element, want["element"].as_str().unwrap());
+        assert_eq!(
+            got.kind == ContactKind::Contact,
+            want["kind"] == "contact",
+            "{got:?}"
+        );
+        assert_eq!(
+            got.side == StopSide::Upper,
+            want["side"].as_f64().unwrap() > 0.0
+        );
+        worst_time = worst_time.max((got.time - want["time"].as_f64().unwrap()).abs());
+    }
+    assert!(worst_time < 1e-9, "event times differ by {worst_time:e} s");
+    let states = matrix(&fx["states"]);
+    let n = states.nrows() / 2;
+    let worst_q = (r.states().rows(0, n) - states.rows(0, n)).amax();
+    assert!(worst_q < 1e-8, "displacements differ by {worst_q:e} m");
+    let u_want: Vec<f64> = fx["u"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let u = r.input("u").unwrap();
+    let worst_u = u
+        .iter()
+        .zip(&u_want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    // 1e-8 m of travel through the 3e5 N/m derivative gain
+    assert!(worst_u < 1e-2, "forces differ by {worst_u:e} N");
+    let peak_u = u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!((peak_u - 732.3).abs() < 0.1, "{peak_u}");
+    let peak = r
+        .output("travel")
+        .unwrap()
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!((peak - 0.0454).abs() < 5e-5, "{peak}");
+    println!(
+        "loop: events {} worst time {worst_time:e} s, worst q {worst_q:e} m, u {worst_u:e} N",
+        r.events().len()
+    );
+}
+
+#[test]
+fn a_sampled_loop_without_contact_is_the_zoh_closed_loop() {
+    // the loop seat with its stops beyond reach, against the discretized
+    // plant (the floor linear between samples: its rate as a held input of
+    // an integrator) connected to the controller and simulated by lsim
+    let mut fx = fixture("endstop_loop.json");
+    for s in fx["stops"].as_array_mut().unwrap() {
+        s["lower"] = 10.0.into();
+        if !s["upper"].is_null() {
+            s["upper"] = 10.0.into();
+        }
+    }
+    let sys = fixture_seat(&fx);
+    let ts = fx["ts"].as_f64().unwrap();
+    let k = travel_controller(&fx);
+    let w = matrix(&fx["inputs"]);
+    let r = simulate::piecewise_loop(&sys, ts, &w, &k, &["travel"], &["u"]).unwrap();
+    assert!(r.events().is_empty());
+
+    let p = sys
+        .proper()
+        .unwrap()
+        .select_names(&["w", "u"], &["travel", "z1"])
+        .unwrap();
+    let np = p.n_states();
+    let mut a = DMatrix::zeros(np + 1, np + 1);
+    a.view_mut((0, 0), (np, np)).copy_from(&p.a);
+    a.view_mut((0, np), (np, 1)).copy_from(&p.b.column(0));
+    let mut b = DMatrix::zeros(np + 1, 2);
+    b.view_mut((0, 1), (np, 1)).copy_from(&p.b.column(1));
+    b[(np, 0)] = 1.0;
+    let mut c = DMatrix::zeros(2, np + 1);
+    c.view_mut((0, 0), (2, np)).copy_from(&p.c);
+    c.view_mut((0, np), (2, 1)).copy_from(&p.d.column(0));
+    let mut d = DMatrix::zeros(2, 2);
+    d.view_mut((0, 1), (2, 1)).copy_from(&p.d.column(1));
+    let plant = lumped_model::StateSpace::new(a, b, c, d)
+        .unwrap()
+        .with_input_names(["w_rate", "u"])
+        .unwrap()
+        .with_output_names(["travel", "z1"])
+        .unwrap()
+        .discretize(ts, lumped_model::Discretization::Zoh)
+        .unwrap();
+    let closed = lumped_model::connect(&[&plant, &k], &["w_rate"], &["travel", "z1", "u"]).unwrap();
+    let len = w.ncols();
+    let rate = DMatrix::from_fn(1, len, |_, j| {
+        if j + 1 < len {
+            (w[(0, j + 1)] - w[(0, j)]) / ts
+        } else {
+            0.0
+        }
+    });
+    let lin = simulate::lsim(&closed, &rate, None).unwrap();
+    let got = |name: &str| DMatrix::from_row_slice(1, len, r.output(name).unwrap());
+    let mut worst = 0.0_f64;
+    for (i, name) in ["travel", "z1"].into_iter().enumerate() {
+        let want = lin.outputs().rows(i, 1).into_owned();
+        let e = (got(name) - &want).amax() / want.amax();
+        worst = worst.max(e);
+    }
+    let u = DMatrix::from_row_slice(1, len, &r.input("u").unwrap());
+    let want_u = lin.outputs().rows(2, 1).into_owned();
+    let eu = (u - &want_u).amax() / want_u.amax();
+    assert!(
+        worst < 1e-11 && eu < 1e-11,
+        "outputs {worst:e}, force {eu:e}"
+    );
+    println!("linear loop: outputs {worst:e}, force {eu:e} relative");
+}
+
+#[test]
+fn a_sampled_loop_refuses_what_it_cannot_close() {
+    let fx = fixture("endstop_loop.json");
+    let sys = fixture_seat(&fx);
+    let ts = fx["ts"].as_f64().unwrap();
+    let k = travel_controller(&fx);
+    let w = matrix(&fx["inputs"]);
+    match simulate::piecewise_loop(&sys, 2.0 * ts, &w, &k, &["travel"], &["u"]) {
+        Err(Error::InvalidArgument { name, reason }) => {
+            assert_eq!(name, "controller");
+            assert!(reason.contains("0.002"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    match simulate::piecewise_loop(&sys, ts, &w, &k, &["travl"], &["u"]) {
+        Err(Error::UnknownName { kind, name, known }) => {
+            assert_eq!((kind, name.as_str()), ("output", "travl"));
+            assert_eq!(known, ["travel", "z1", "z1_acc"]);
+        }
+        other => panic!("{other:?}"),
+    }
+    match simulate::piecewise_loop(&sys, ts, &w, &k, &["travel"], &["w"]) {
+        Err(Error::UnknownName { kind, name, .. }) => {
+            assert_eq!((kind, name.as_str()), ("force input", "w"));
+        }
+        other => panic!("{other:?}"),
+    }
+    match simulate::piecewise_loop(&sys, ts, &w, &k, &["travel", "z1"], &["u"]) {
+        Err(Error::InvalidArgument { name, .. }) => assert_eq!(name, "measured"),
+        other => panic!("{other:?}"),
+    }
+    // the acceleration depends on u directly and the controller has feedthrough
+    match simulate::piecewise_loop(&sys, ts, &w, &k, &["z1_acc"], &["u"]) {
+        Err(Error::InvalidArgument { name, reason }) => {
+            assert_eq!(name, "controller");
+            assert!(reason.contains("algebraic loop"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    match simulate::piecewise_loop(&sys, ts, &DMatrix::zeros(2, 10), &k, &["travel"], &["u"]) {
+        Err(Error::Shape { what, rows, .. }) => assert_eq!((what, rows), ("disturbances", 2)),
+        other => panic!("{other:?}"),
+    }
+}

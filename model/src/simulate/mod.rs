@@ -40,7 +40,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::{Error, Result, StateSpace, check};
 pub use piecewise::{
     ContactEvent, ContactKind, MAX_EVENTS_PER_SAMPLE, PiecewiseResponse, StopSide, StopSummary,
-    piecewise,
+    piecewise, piecewise_loop,
 };
 use recursion::{InputKind, Record, Recursion};
 pub use response::Response;

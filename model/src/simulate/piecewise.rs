@@ -31,7 +31,7 @@ use super::response;
 use crate::linalg::eigen;
 use crate::linalg::expm::expm;
 use crate::second_order::checked::CheckedModel;
-use crate::{EndStop, Error, Result, SecondOrderModel, check};
+use crate::{EndStop, Error, Result, SecondOrderModel, StateSpace, check};
 
 /// Most switching events (contacts, releases and the silent passage of a
 /// released stop back into its clearance) within one sample; beyond, the
@@ -162,6 +162,9 @@ pub struct PiecewiseResponse {
     forces: Vec<f64>,
     events: Vec<ContactEvent>,
     summaries: Vec<StopSummary>,
+    input_names: Vec<String>,
+    /// Sample-major: sample `k` is `inputs[k m .. (k + 1) m]`.
+    inputs: Vec<f64>,
 }
 
 impl PiecewiseResponse {
@@ -297,6 +300,35 @@ impl PiecewiseResponse {
     /// ```
     pub fn events(&self) -> &[ContactEvent] {
         &self.events
+    }
+
+    /// The input `name` at every sample: the record given, and for
+    /// [`piecewise_loop`] the forces the controller computed (held from
+    /// each sample to the next).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnknownName`] (`kind: "input"`) listing the inputs.
+    ///
+    /// ```
+    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
+    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
+    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
+    /// let r = simulate::piecewise(&sys, 0.1, &DMatrix::from_row_slice(1, 2, &[1.0, 2.0]))?;
+    /// assert_eq!(r.input("f")?, [1.0, 2.0]);
+    /// assert!(r.input("g").is_err());
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn input(&self, name: &str) -> Result<Vec<f64>> {
+        let m = self.input_names.len();
+        match self.input_names.iter().position(|o| o == name) {
+            Some(i) => Ok(self.inputs.iter().skip(i).step_by(m).copied().collect()),
+            None => Err(Error::UnknownName {
+                kind: "input",
+                name: name.to_owned(),
+                known: self.input_names.clone(),
+            }),
+        }
     }
 
     /// One summary per stop, in the model's order.
@@ -503,8 +535,200 @@ pub fn piecewise<S: SecondOrderModel + ?Sized>(
         regimes: Vec::new(),
         index: HashMap::new(),
         max_events: MAX_EVENTS_PER_SAMPLE,
+        input_names: model.proper_input_names(),
     };
     sim.run(inputs)
+}
+
+/// Simulates `model` with its end-stops exactly, as [`piecewise`], in a
+/// sampled-data loop with the discrete `controller`: at each sample
+/// `t_k = k ts` the controller reads the model's outputs `measured` (`y[k]`,
+/// sampled in the regime in force), gives `u[k] = C z[k] + D y[k]` and
+/// steps `z[k+1] = A z[k] + B y[k]`; `u[k]` drives the force inputs
+/// `controls` and is held constant until the next sample (zero-order hold,
+/// as a DAC does). From rest, controller state zero.
+///
+/// The connection is by order: controller input `i` reads the output
+/// `measured[i]`, controller output `j` drives the force input
+/// `controls[j]` (the controller's own signal names are not used, so any
+/// controller whose sizes match can be closed around any outputs).
+/// `disturbances` holds the other inputs, one row each in the order of
+/// [`proper_input_names`](SecondOrderModel::proper_input_names) with the
+/// controls left out, linear between samples as in [`piecewise`].
+///
+/// Within a sample the held force is an input like any other, so the
+/// simulation is exact between events and every event is located as in
+/// [`piecewise`]; a model without stops gives the response of the
+/// ZOH-discretized loop to rounding. [`PiecewiseResponse::input`] returns
+/// the forces the controller computed.
+///
+/// # Errors
+///
+/// Those of [`piecewise`] (with `"disturbances"` for the record's shape);
+/// [`Error::InvalidArgument`] with `name: "controller"` unless the
+/// controller is discrete with sampling time `ts` (to `1e-9` relative) or
+/// if a measured output depends directly on a control while the
+/// controller has feedthrough (an algebraic loop), with `name: "measured"`
+/// or `"controls"` for a count other than the controller's inputs or
+/// outputs or for a name repeated; [`Error::UnknownName`] with
+/// `kind: "output"` for a measured name the model lacks and
+/// `kind: "force input"` for a control that is not a force input.
+///
+/// # Examples
+///
+/// A unit mass on a unit spring under a 0.2 N force with a stop at 0.3,
+/// and a proportional controller `u = -2 x` measured on `q0`: the stiffer
+/// loop settles at `0.2 / 3` and never reaches the stop.
+///
+/// ```
+/// use lumped_model::{EndStop, SecondOrderSystem, StateSpace, simulate};
+/// use nalgebra::DMatrix;
+///
+/// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::from_element(1, 1, 1.0), DMatrix::identity(1, 1))?
+///     .with_force_inputs(["f", "u"], DMatrix::from_row_slice(1, 2, &[1.0, 1.0]))?
+///     .with_end_stops([EndStop::symmetric("stop", vec![1.0], vec![], 1.0e3, 5.0, 0.3)])?;
+/// // a static gain: no state
+/// let gain = StateSpace::new_discrete(DMatrix::zeros(0, 0), DMatrix::zeros(0, 1), DMatrix::zeros(1, 0), DMatrix::from_element(1, 1, -2.0), 0.01)?;
+/// let r = simulate::piecewise_loop(&sys, 0.01, &DMatrix::from_element(1, 4000, 0.2), &gain, &["q0"], &["u"])?;
+/// assert!(r.events().is_empty());
+/// let x = r.output("q0")?;
+/// assert!((x[3999] - 0.2 / 3.0).abs() < 1e-6);
+/// assert!((r.input("u")?[3999] + 0.4 / 3.0).abs() < 1e-6);
+/// // the controller's sampling time must be the step
+/// assert!(simulate::piecewise_loop(&sys, 0.02, &DMatrix::from_element(1, 10, 0.2), &gain, &["q0"], &["u"]).is_err());
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn piecewise_loop<S: SecondOrderModel + ?Sized>(
+    model: &S,
+    ts: f64,
+    disturbances: &DMatrix<f64>,
+    controller: &StateSpace,
+    measured: &[&str],
+    controls: &[&str],
+) -> Result<PiecewiseResponse> {
+    check::sampling_time(ts)?;
+    match controller.ts {
+        Some(t) if (t - ts).abs() <= 1e-9 * ts => {}
+        other => {
+            return Err(Error::InvalidArgument {
+                name: "controller",
+                reason: format!(
+                    "must be discrete with the simulation step ts = {ts} s (has {})",
+                    other.map_or("none: continuous".to_owned(), |t| format!("ts = {t} s"))
+                ),
+            });
+        }
+    }
+    let base = CheckedModel::new(model)?;
+    let specs = model.end_stops();
+    let (n, n_w, n_u) = (base.n(), base.kw.ncols(), base.fu.ncols());
+    crate::second_order::check_end_stops(&specs, n, n_w)?;
+    let n_in = n_w + n_u;
+    let names = model.proper_input_names();
+    let distinct = |list: &[&str]| (1..list.len()).all(|i| !list[..i].contains(&list[i]));
+    if measured.len() != controller.n_inputs() || !distinct(measured) {
+        return Err(Error::InvalidArgument {
+            name: "measured",
+            reason: format!(
+                "{} distinct outputs, one per controller input (got {:?})",
+                controller.n_inputs(),
+                measured
+            ),
+        });
+    }
+    if controls.len() != controller.n_outputs() || !distinct(controls) {
+        return Err(Error::InvalidArgument {
+            name: "controls",
+            reason: format!(
+                "{} distinct force inputs, one per controller output (got {:?})",
+                controller.n_outputs(),
+                controls
+            ),
+        });
+    }
+    let measured_idx = measured
+        .iter()
+        .map(|m| {
+            base.output_names
+                .iter()
+                .position(|o| o == m)
+                .ok_or_else(|| Error::UnknownName {
+                    kind: "output",
+                    name: (*m).to_owned(),
+                    known: base.output_names.clone(),
+                })
+        })
+        .collect::<Result<Vec<usize>>>()?;
+    let controls_idx = controls
+        .iter()
+        .map(|c| {
+            names[n_w..]
+                .iter()
+                .position(|o| o == c)
+                .map(|j| n_w + j)
+                .ok_or_else(|| Error::UnknownName {
+                    kind: "force input",
+                    name: (*c).to_owned(),
+                    known: names[n_w..].to_vec(),
+                })
+        })
+        .collect::<Result<Vec<usize>>>()?;
+    // direct feedthrough of the controls to the measured outputs
+    let out = &base.out;
+    let feed = &out.u + &out.a * base.solve(&base.fu);
+    let direct = measured_idx
+        .iter()
+        .any(|&o| controls_idx.iter().any(|&j| feed[(o, j - n_w)] != 0.0));
+    if direct && controller.d.iter().any(|v| *v != 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "controller",
+            reason: "a measured output depends directly on a control and the controller has feedthrough: an algebraic loop; measure a displacement or velocity, or give the controller a delay".to_owned(),
+        });
+    }
+    let rows = n_in - controls.len();
+    if disturbances.nrows() != rows || disturbances.ncols() == 0 {
+        return Err(Error::Shape {
+            what: "disturbances",
+            expected: format!(
+                "{rows} rows (the inputs other than the controls, displacements then forces) and at least one column"
+            ),
+            rows: disturbances.nrows(),
+            cols: disturbances.ncols(),
+        });
+    }
+    check::finite("disturbances", disturbances)?;
+    let len = disturbances.ncols();
+    let p = out.n_outputs();
+    response::budget(2 * n, n_in, p + specs.len(), len as u128)?;
+    let free: Vec<usize> = (0..n_in).filter(|i| !controls_idx.contains(i)).collect();
+    let mut record = vec_zeros(n_in.saturating_mul(len))?;
+    for k in 0..len {
+        for (r, &row) in free.iter().enumerate() {
+            record[k * n_in + row] = disturbances[(r, k)];
+        }
+    }
+    let control = Control {
+        a: controller.a.clone(),
+        b: controller.b.clone(),
+        c: controller.c.clone(),
+        d: controller.d.clone(),
+        z: DVector::zeros(controller.n_states()),
+        y: DVector::zeros(measured.len()),
+        measured: measured_idx,
+        controls: controls_idx,
+    };
+    let stops: Vec<Stop> = specs.iter().map(Stop::new).collect();
+    let mut sim = Simulation {
+        base: &base,
+        stops: &stops,
+        names: &specs,
+        h: ts,
+        regimes: Vec::new(),
+        index: HashMap::new(),
+        max_events: MAX_EVENTS_PER_SAMPLE,
+        input_names: names,
+    };
+    sim.run_loop(record, len, Some(control))
 }
 
 /// The model, its stops and the regimes built so far.
@@ -517,6 +741,25 @@ struct Simulation<'a> {
     index: HashMap<Vec<u8>, usize>,
     /// Most events within one sample ([`MAX_EVENTS_PER_SAMPLE`]).
     max_events: usize,
+    /// Names of the input record's rows.
+    input_names: Vec<String>,
+}
+
+/// The discrete controller of [`piecewise_loop`] as the simulation runs it.
+struct Control {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+    /// Controller state.
+    z: DVector<f64>,
+    /// Measured outputs at the current sample.
+    y: DVector<f64>,
+    /// Output index (in the model's order) of each controller input.
+    measured: Vec<usize>,
+    /// Row of the input record (displacements then forces) each controller
+    /// output drives.
+    controls: Vec<usize>,
 }
 
 /// The data of one step: `e(t) = e0 + t e1`.
@@ -810,16 +1053,30 @@ impl Simulation<'_> {
     }
 
     fn run(&mut self, inputs: &DMatrix<f64>) -> Result<PiecewiseResponse> {
+        self.run_loop(inputs.as_slice().to_vec(), inputs.ncols(), None)
+    }
+
+    /// The simulation over `record` (`n_in x len`, column-major), with the
+    /// forces `control.controls` (rows of `record`, zero there on entry)
+    /// written at each sample from the controller and held over the sample.
+    fn run_loop(
+        &mut self,
+        mut record: Vec<f64>,
+        len: usize,
+        mut control: Option<Control>,
+    ) -> Result<PiecewiseResponse> {
         let base = self.base;
         let (n, n_w, n_u) = (base.n(), base.kw.ncols(), base.fu.ncols());
         let n2 = 2 * n;
         let n_in = n_w + n_u;
         let p = base.out.n_outputs();
         let s = self.stops.len();
-        let len = inputs.ncols();
         let h = self.h;
-        let record = inputs.as_slice();
-        let column = |k: usize| &record[k * n_in..(k + 1) * n_in];
+        macro_rules! column {
+            ($k:expr) => {
+                &record[$k * n_in..($k + 1) * n_in]
+            };
+        }
 
         let mut x_data = response::reserved(n2.saturating_mul(len))?;
         let mut y_data = vec_zeros(p.saturating_mul(len))?;
@@ -840,7 +1097,13 @@ impl Simulation<'_> {
         let mut x = vec![0.0; n2];
         let mut states = vec![StopState::Open; s];
         {
-            let e = step_input(column(0), column(if len > 1 { 1 } else { 0 }), n_w, n_u, h);
+            let e = step_input(
+                column!(0),
+                column!(if len > 1 { 1 } else { 0 }),
+                n_w,
+                n_u,
+                h,
+            );
             let at = Point { x: &x, e: &e.e0 };
             for (i, stop) in self.stops.iter().enumerate() {
                 for side in [StopSide::Upper, StopSide::Lower] {
@@ -861,7 +1124,7 @@ impl Simulation<'_> {
         let mut r = self.regime(&states)?;
         let mut next = vec![0.0; n_in];
         let mut x_end = vec![0.0; n2];
-        let mut input = step_input(column(0), column(0), n_w, n_u, h);
+        let mut input = step_input(column!(0), column!(0), n_w, n_u, h);
         let mut scratch = [input.e0.clone(), input.e0.clone()];
         let mut z = vec![0.0; n2 + 2 * n_in + 1];
         z[n2 + 2 * n_in] = 1.0;
@@ -869,17 +1132,17 @@ impl Simulation<'_> {
         let mut init = out.clone();
         for k in 0..len {
             if k + 1 < len {
-                next.copy_from_slice(column(k + 1));
+                next.copy_from_slice(column!(k + 1));
             } else if k > 0 {
                 // the last sample: the rate of the step ending there
-                for ((v, a), b) in next.iter_mut().zip(column(k)).zip(column(k - 1)) {
+                for ((v, a), b) in next.iter_mut().zip(column!(k)).zip(column!(k - 1)) {
                     *v = 2.0 * a - b;
                 }
             } else {
-                next.copy_from_slice(column(k));
+                next.copy_from_slice(column!(k));
             }
             z[..n2].copy_from_slice(&x);
-            z[n2..n2 + n_in].copy_from_slice(column(k));
+            z[n2..n2 + n_in].copy_from_slice(column!(k));
             z[n2 + n_in..n2 + 2 * n_in].copy_from_slice(&next);
             let stacked = &self.regimes[r].stacked;
             if init.len() != stacked.row_blocks() {
@@ -887,12 +1150,29 @@ impl Simulation<'_> {
                 out = init.clone();
             }
             stacked.mul_add(&z, &init, &mut out);
+            if let Some(ctrl) = control.as_mut() {
+                // y[k] does not depend on the held forces (checked): read it,
+                // update the controller, hold its output over the sample
+                let flat = out.as_flattened();
+                for (y, &o) in ctrl.y.iter_mut().zip(&ctrl.measured) {
+                    *y = flat[n2 + o];
+                }
+                let u = &ctrl.c * &ctrl.z + &ctrl.d * &ctrl.y;
+                ctrl.z = &ctrl.a * &ctrl.z + &ctrl.b * &ctrl.y;
+                for (j, &row) in ctrl.controls.iter().enumerate() {
+                    record[k * n_in + row] = u[j];
+                    next[row] = u[j];
+                    z[n2 + row] = u[j];
+                    z[n2 + n_in + row] = u[j];
+                }
+                stacked.mul_add(&z, &init, &mut out);
+            }
             let flat = out.as_flattened();
             x_data.extend_from_slice(&x);
             for (o, y) in flat[n2..n2 + p].iter().enumerate() {
                 y_data[o * len + k] = *y;
             }
-            fill_step_input(&mut input, column(k), &next, n_w, n_u, h);
+            fill_step_input(&mut input, column!(k), &next, n_w, n_u, h);
             let at = Point {
                 x: &x,
                 e: &input.e0,
@@ -994,6 +1274,8 @@ impl Simulation<'_> {
             forces: f_data,
             events,
             summaries,
+            input_names: self.input_names.clone(),
+            inputs: record,
         })
     }
 
@@ -1241,6 +1523,7 @@ mod tests {
                 regimes: Vec::new(),
                 index: HashMap::new(),
                 max_events,
+                input_names: vec!["f".into()],
             };
             sim.run(&inputs)
         };
