@@ -99,11 +99,13 @@
 mod criterion;
 #[doc(hidden)]
 pub mod doc_support;
+mod peak;
 mod sqp;
 
 use std::fmt;
 
 pub use criterion::{Criterion, Evaluation, RIDE_TOLERANCE, RideRms};
+pub use peak::{PEAK_STEP, PeakOutput};
 
 use crate::sensitivity::SpectralRule;
 use crate::{Error, Result, SecondOrderModel};
