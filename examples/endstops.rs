@@ -34,7 +34,7 @@ use std::time::Instant;
 use control::Design;
 use lumped::StateSpace;
 use lumped::comfort::{Exposure, RunningRms, Weighting};
-use lumped::design::{Optimum, PeakOutput, Problem, RideRms};
+use lumped::design::{Criterion, Optimum, PeakOutput, Problem, RideRms};
 use lumped::models::{
     ActiveVehicleCrew, ActiveVehicleCrewWithStops, RoadBump, VehicleCrew, VehicleCrewWithStops,
 };
@@ -405,7 +405,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             vdvs.join(" / ")
         );
     }
-    println!("\nproxy, class C: {}", describe(&rms_c)?);
+    let mut table3 = RideRms::new(&road_c, "seat_acc").weighted(Weighting::Wk);
+    Criterion::<VehicleCrew>::prepare(&mut table3, &free, &[])?;
+    let table3 = Criterion::<VehicleCrew>::evaluate(&mut table3, &free, &[])?.value;
+    println!("\nTable 3 seat: seat a_w = {table3:.4} m/s^2 on class C at 40 km/h");
+    println!("proxy, class C: {}", describe(&rms_c)?);
     println!("proxy, class E: {}", describe(&rms_e)?);
     println!("peak,  class E: {} ({peak_seconds:.1} s)", describe(&peak)?);
     if let Some((without, with)) = bump_plot {
