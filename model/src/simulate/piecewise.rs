@@ -21,6 +21,10 @@
 //! the block exponential of `[[A, c0, c1], [0, 0, 0], [0, 1, 0]] t`
 //! (`c0 + c1 t` the input term), to `1e-12` of the step; the step restarts
 //! there in the new regime, exactly, with the same exponential.
+//!
+//! [`piecewise_loop`] runs the same steps with a discrete controller in the
+//! loop: the measured outputs read at each sample, the controller's force
+//! held over the sample (a constant input of the step, so still exact).
 
 use std::collections::HashMap;
 
