@@ -8,6 +8,10 @@ use crate::{Error, OutputMap, Result, SecondOrderModel, check};
 
 /// Default step of the central differences, in the logarithm of each
 /// parameter (a factor `e^(±1e-3)`, 0.1 %).
+///
+/// ```
+/// assert_eq!(lumped_model::design::PEAK_STEP, 1e-3);
+/// ```
 pub const PEAK_STEP: f64 = 1e-3;
 
 /// The peak `max_k |y(t_k)|` of the output `y` of the model's free (linear)
