@@ -48,7 +48,7 @@
 //!   bound, [`BoundState::multiplier`] is `|ν_j| F(p₀)/p_j`: how much the
 //!   objective would fall per unit the bound moves outward.
 //! * **Quadrature.** [`RideRms`] integrates on a fixed
-//!   [`SpectralRule`](crate::sensitivity::SpectralRule) chosen at the start
+//!   [`SpectralRule`] chosen at the start
 //!   within [`RIDE_TOLERANCE`] of the adaptive
 //!   [`ride_rms`](crate::comfort::ride_rms); at the optimum the rule is
 //!   checked again ([`Optimum::quadrature_error`]) and, if above the
