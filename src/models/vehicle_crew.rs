@@ -220,13 +220,10 @@ seat_stops! {
     ///
     /// The stroke and the buffer are assumptions, not data of the paper:
     /// `+-50 mm` is a typical working stroke of a suspension seat, and the
-    /// buffer's `2e5 N/m`, `500 N s/m` are of the order of the elastomer
-    /// end-stops of suspension seats modelled as linear spring-dampers in
-    /// studies of end-stop impacts (for instance X. Wu and M. J. Griffin, "A
-    /// semi-active control policy to reduce the occurrence and severity of
-    /// end-stop impacts in a suspension seat with an electrorheological fluid
-    /// damper", J. Sound Vib. 203(5), 1997); they are not measured values of
-    /// this seat, and `docs/comfort.md` shows how the results move with them.
+    /// buffer's `2e5 N/m`, `500 N s/m` are assumed, of the order used for
+    /// elastomer end-stops modelled as linear spring-dampers in end-stop
+    /// studies; no value is taken from a measured seat, and
+    /// `docs/comfort.md` shows how the results move when they are varied.
     ///
     /// # Examples
     ///
