@@ -125,5 +125,8 @@ fn hand_built_systems_have_no_parameter() {
     assert!(
         matches!(sys.parameter("k"), Err(Error::UnknownName { known, .. }) if known.is_empty())
     );
-    assert!(sys.with_parameter("k", 1.0).is_err());
+    assert!(matches!(
+        sys.with_parameter("k", 1.0),
+        Err(Error::UnknownName { kind: "parameter", known, .. }) if known.is_empty()
+    ));
 }

@@ -158,7 +158,10 @@ fn validate_and_equations() {
         mus: f64::NAN,
         ..CrewSeat::DEFAULT
     };
-    assert!(nan.validate().is_err());
+    assert!(matches!(
+        nan.validate(),
+        Err(lumped::Error::InvalidParameter { name, .. }) if name == "mus"
+    ));
     assert_eq!(
         CrewSeat::equations(),
         "ms*u1'' + cs*u1' - cs*u2' + ks*u1 - ks*u2 = u\n\

@@ -349,8 +349,15 @@ fn bad_limits_and_roads_are_errors() {
         Err(SeatError::Model(lumped::Error::UnknownName { .. }))
     ));
     let problem = SeatProblem::new(&vehicle, &road, &SeatLimits::default()).unwrap();
-    assert!(problem.evaluate([-1.0, 200.0]).is_err());
-    assert!(problem.evaluate([f64::NAN, 200.0]).is_err());
+    for seat in [[-1.0, 200.0], [f64::NAN, 200.0]] {
+        assert!(matches!(
+            problem.evaluate(seat),
+            Err(SeatError::Model(lumped::Error::InvalidArgument {
+                name: "seat",
+                ..
+            }))
+        ));
+    }
     // a limit no seat inside the bounds can meet
     let tight = SeatLimits::from_stroke(1e-4);
     assert!(matches!(

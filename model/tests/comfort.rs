@@ -192,8 +192,18 @@ fn bad_signals_and_rates_are_typed_errors() {
         );
     }
     assert!(Weighting::Wf.filter(&[1.0; 8], 2.6).is_ok());
-    assert!(ToneBurst::whole_body(Some(1)).samples(0.0).is_err());
-    assert!(ToneBurst::motion_sickness(f64::NAN).samples(10.0).is_err());
+    for burst in [
+        ToneBurst::whole_body(Some(1)).samples(0.0),
+        ToneBurst::motion_sickness(f64::NAN).samples(10.0),
+    ] {
+        assert!(matches!(
+            burst,
+            Err(Error::InvalidArgument {
+                name: "tone burst",
+                ..
+            })
+        ));
+    }
 }
 
 /// ISO 2631-1 eq. (2) for the piecewise-constant record (sample `k` held

@@ -28,7 +28,11 @@ fn an_output_that_needs_the_road_rate_matches_lyapunov() {
     .unwrap()
     .with_outputs(["acc"], acc)
     .unwrap();
-    assert!(body.proper().is_err()); // the acceleration needs w'
+    // the acceleration needs w': the error names it
+    assert!(matches!(
+        body.proper(),
+        Err(lumped_model::Error::NotProper { outputs, .. }) if outputs == ["acc"]
+    ));
     let (speed, cutoff) = (12.0, 0.02);
     let road = RoadInput::iso8608(Iso8608::D, speed)
         .with_cutoff(cutoff)

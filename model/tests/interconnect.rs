@@ -97,7 +97,10 @@ fn parallel_is_the_block_sum() {
     assert!(close(&s.d, &(&g1.d + &g2.d), 1e-15));
     // no clash: every state keeps its name
     assert_eq!(s.state_names(), ["x0", "x1", "a", "b", "c"]);
-    assert!(parallel(&g1, &system(2, 1, 3, 0.2)).is_err());
+    assert!(matches!(
+        parallel(&g1, &system(2, 1, 3, 0.2)),
+        Err(lumped_model::Error::InvalidArgument { name: "b", reason }) if reason.contains("2 inputs of a")
+    ));
 }
 
 #[test]

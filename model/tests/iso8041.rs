@@ -221,14 +221,32 @@ fn bad_saw_tooth_records_are_typed_errors() {
         duration: 1e12,
         ..s
     };
-    assert!(long.samples(1000.0).is_err());
+    assert!(matches!(
+        long.samples(1000.0),
+        Err(Error::TooLarge {
+            what: "saw-tooth burst",
+            ..
+        })
+    ));
     let negative = SawtoothBurst { start: -1.0, ..s };
-    assert!(negative.samples(1000.0).is_err());
+    assert!(matches!(
+        negative.samples(1000.0),
+        Err(Error::InvalidArgument {
+            name: "saw-tooth burst",
+            ..
+        })
+    ));
     let nan = SawtoothBurst {
         amplitude: f64::NAN,
         ..s
     };
-    assert!(nan.samples(1000.0).is_err());
+    assert!(matches!(
+        nan.samples(1000.0),
+        Err(Error::InvalidArgument {
+            name: "saw-tooth burst",
+            ..
+        })
+    ));
 }
 
 /// A record whose samples would exceed the memory budget (4 GiB, the bound

@@ -155,7 +155,14 @@ fn step_info_never_holds_a_non_finite_metric() {
     .unwrap();
     assert!(info.overshoot_percent().is_finite() && info.undershoot_percent().is_finite());
     // NaN anywhere in the record or the settings is an error
-    assert!(StepInfo::new(&t, &[0.0, f64::NAN, 1.0, 1.0], &StepInfoSettings::new(1.0)).is_err());
+    assert!(matches!(
+        StepInfo::new(&t, &[0.0, f64::NAN, 1.0, 1.0], &StepInfoSettings::new(1.0)),
+        Err(lumped_model::Error::NonFinite {
+            what: "signal",
+            row: 1,
+            ..
+        })
+    ));
     for settings in [
         StepInfoSettings::new(f64::NAN),
         StepInfoSettings::new(1.0).with_band(f64::NAN),

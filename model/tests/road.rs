@@ -22,8 +22,18 @@ fn classes_are_four_times_apart_with_their_bounds() {
         assert_eq!(Iso8608::classify(class.gd_n0()).unwrap(), class);
         assert_eq!(Iso8608::classify(hi * 0.999).unwrap(), class);
     }
-    assert!(Iso8608::classify(0.0).is_err() && Iso8608::C.psd(-1.0).is_err());
-    assert!(Iso8608::C.temporal_psd(0.0, 1.0).is_err());
+    assert!(matches!(
+        Iso8608::classify(0.0),
+        Err(Error::InvalidArgument { name: "gd_n0", .. })
+    ));
+    assert!(matches!(
+        Iso8608::C.psd(-1.0),
+        Err(Error::InvalidArgument { name: "n", .. })
+    ));
+    assert!(matches!(
+        Iso8608::C.temporal_psd(0.0, 1.0),
+        Err(Error::InvalidArgument { name: "speed", .. })
+    ));
 }
 
 /// The periodogram `2 |Σ z_k e^{-j2πnx_k}|² dx / N` of samples at spacing dx.
@@ -135,7 +145,10 @@ fn bad_roads_are_typed_errors() {
         Err(Error::InvalidArgument { name: "event", .. })
     ));
     let ok = RoadEvents::new(5.0).wheel_at("w", 0.0);
-    assert!(ok.event_displacements(&[f64::NAN]).is_err());
+    assert!(matches!(
+        ok.event_displacements(&[f64::NAN]),
+        Err(Error::InvalidArgument { name: "times", reason }) if reason.contains("NaN")
+    ));
     assert!(
         RoadInput::iso8608(Iso8608::A, 5.0)
             .wheel_at("w", f64::INFINITY)
@@ -149,10 +162,24 @@ fn bad_roads_are_typed_errors() {
             .temporal_psd(1.0)
             .is_err()
     );
-    assert!(Profile::sinusoids(Iso8608::A, 1.0, 0.5, 0.1, 0).is_err());
-    assert!(Profile::sinusoids(Iso8608::A, 0.1, 0.5, 1e-9, 0).is_err());
-    assert!(Profile::shaped_samples(Iso8608::A, 0.0, 0.1, 10, 0).is_err());
-    assert!(Iso8608::A.shaping_filter(-2.0, 0.01).is_err());
+    // an inverted band, and one of 4e8 grid frequencies (more than 1e7)
+    for (n_min, n_max, dn) in [(1.0, 0.5, 0.1), (0.1, 0.5, 1e-9)] {
+        assert!(matches!(
+            Profile::sinusoids(Iso8608::A, n_min, n_max, dn, 0),
+            Err(Error::InvalidArgument { name: "band", .. })
+        ));
+    }
+    assert!(matches!(
+        Profile::shaped_samples(Iso8608::A, 0.0, 0.1, 10, 0),
+        Err(Error::InvalidArgument {
+            name: "shaped profile",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Iso8608::A.shaping_filter(-2.0, 0.01),
+        Err(Error::InvalidArgument { name: "speed", .. })
+    ));
 }
 
 /// The reason of an `Error::Unsupported`, or a panic naming what came instead.

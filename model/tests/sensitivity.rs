@@ -434,8 +434,26 @@ fn spectral_nodes_are_checked() {
         node(1.0, -1.0, 2),
         node(1.0, 1.0, 3),
     ];
-    for b in bad {
-        assert!(sensitivity::spectral_gradient(&model, "acc2", &[b], &[]).is_err());
+    let named = ["omega", "omega", "weight"];
+    for (k, b) in bad.into_iter().enumerate() {
+        let err = sensitivity::spectral_gradient(&model, "acc2", &[b], &[]).unwrap_err();
+        match named.get(k) {
+            Some(&want) => assert!(
+                matches!(&err, Error::InvalidArgument { name, .. } if *name == want),
+                "{err}"
+            ),
+            None => assert!(
+                matches!(
+                    err,
+                    Error::Shape {
+                        what: "node inputs",
+                        rows: 3,
+                        ..
+                    }
+                ),
+                "{err}"
+            ),
+        }
     }
     assert!(matches!(
         sensitivity::spectral_gradient(&model, "head", &[node(1.0, 1.0, 2)], &[]),
