@@ -11,6 +11,7 @@ mod check;
 pub mod comfort;
 pub mod control;
 pub mod design;
+mod display;
 mod error;
 mod fixed;
 mod linalg;

@@ -713,6 +713,70 @@ impl UndampedModes {
     }
 }
 
+/// A table, one line per mode: its index, its frequency in Hz (rigid-body
+/// modes marked), and its dominant coordinates by kinetic-energy share (the
+/// largest, and any other above a quarter, at most three), named when the
+/// modes came from a model (`q0`, `q1`, ... otherwise).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::{SecondOrderSystem, modal};
+/// use nalgebra::DMatrix;
+///
+/// // a free-free pair: a rigid mode, then both masses against each other
+/// let k = DMatrix::from_row_slice(2, 2, &[1.0, -1.0, -1.0, 1.0]);
+/// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), k)?
+///     .with_coordinate_names(["body", "wheel"])?;
+/// let table = modal::undamped_model(&sys)?.to_string();
+/// let lines: Vec<&str> = table.lines().collect();
+/// assert!(lines[0].starts_with("mode"));
+/// assert!(lines[1].contains("rigid"));
+/// assert!(lines[2].contains("0.2251")); // sqrt(2) / 2 pi Hz
+/// assert!(lines[2].contains("body 50.0%") && lines[2].contains("wheel 50.0%"));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl std::fmt::Display for UndampedModes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const MAX_SHOWN: usize = 3;
+        const SHOWN_SHARE: f64 = 0.25;
+        writeln!(
+            f,
+            "{:>4}  {:>12}  {:<6}  dominant coordinates (kinetic-energy share)",
+            "mode", "f [Hz]", ""
+        )?;
+        let hz = self.frequencies_hz();
+        for j in 0..self.len() {
+            let column = self.shares.column(j);
+            let mut order: Vec<usize> = (0..column.len()).collect();
+            order.sort_by(|&a, &b| column[b].total_cmp(&column[a]));
+            let dominant = order
+                .iter()
+                .enumerate()
+                .take_while(|&(rank, &i)| rank == 0 || column[i] >= SHOWN_SHARE)
+                .take(MAX_SHOWN)
+                .map(|(_, &i)| {
+                    let name = self
+                        .names
+                        .as_ref()
+                        .and_then(|names| names.get(i))
+                        .cloned()
+                        .unwrap_or_else(|| format!("q{i}"));
+                    format!("{name} {:.1}%", 100.0 * column[i])
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            let rigid = if self.is_rigid(j) { "rigid" } else { "" };
+            writeln!(
+                f,
+                "{j:>4}  {:>12}  {rigid:<6}  {dominant}",
+                crate::display::sig4(hz[j])
+            )?;
+        }
+        Ok(())
+    }
+}
+
 // The unit tests compare the two eigensolver backends.
 #[cfg(all(test, feature = "large-modal"))]
 mod tests {

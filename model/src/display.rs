@@ -1,0 +1,42 @@
+//! Number formatting shared by the `Display` impls of results: four
+//! significant digits, fixed notation for magnitudes in `[1e-3, 1e5)` and
+//! scientific notation outside, `∞` for infinities.
+
+/// `x` with four significant digits: `1.234`, `0.01234`, `1.234e-5`, `∞`.
+pub(crate) fn sig4(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".to_owned();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "∞" } else { "-∞" }.to_owned();
+    }
+    if x == 0.0 {
+        return "0".to_owned();
+    }
+    let a = x.abs();
+    if (1e-3..1e5).contains(&a) {
+        // decimals so that four significant digits remain (rounding may
+        // carry into a fifth, e.g. 9.9996 -> 10.000, which is harmless)
+        let exponent = a.log10().floor() as i32;
+        let decimals = (3 - exponent).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig4;
+
+    #[test]
+    fn four_significant_digits() {
+        assert_eq!(sig4(0.0), "0");
+        assert_eq!(sig4(1.0), "1.000");
+        assert_eq!(sig4(-12.3456), "-12.35");
+        assert_eq!(sig4(0.0123456), "0.01235");
+        assert_eq!(sig4(12345.6), "12346");
+        assert_eq!(sig4(1.23456e-5), "1.235e-5");
+        assert_eq!(sig4(f64::INFINITY), "∞");
+    }
+}
