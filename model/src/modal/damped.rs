@@ -130,6 +130,57 @@ impl DampedMode {
     }
 }
 
+/// One line for the mode (a conjugate pair is one mode): its eigenvalue,
+/// natural frequency in Hz and rad/s, damping ratio and time constant
+/// (`∞` when the mode does not decay); for a discrete system the eigenvalue
+/// `z` is followed by its continuous equivalent `s`.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::modal;
+/// use nalgebra::DMatrix;
+///
+/// // wn = 10 rad/s, zeta = 0.1
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -100.0, -2.0]);
+/// let line = modal::damped(&a)?[0].to_string();
+/// assert!(line.starts_with("s = -1.000 ± 9.950i"));
+/// assert!(line.contains("fn = 1.592 Hz (10.00 rad/s)"));
+/// assert!(line.contains("zeta = 0.1000") && line.contains("tau = 1.000 s"));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl std::fmt::Display for DampedMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::display::sig4;
+        fn complex(z: Complex<f64>) -> String {
+            if z.im == 0.0 {
+                sig4(z.re)
+            } else {
+                format!("{} ± {}i", sig4(z.re), sig4(z.im.abs()))
+            }
+        }
+        if self.eigenvalue == self.s {
+            write!(f, "s = {}", complex(self.s))?;
+        } else {
+            write!(
+                f,
+                "z = {} (s = {})",
+                complex(self.eigenvalue),
+                complex(self.s)
+            )?;
+        }
+        let tau = self.time_constant().unwrap_or(f64::INFINITY);
+        write!(
+            f,
+            ", fn = {} Hz ({} rad/s), zeta = {}, tau = {} s",
+            sig4(self.natural_frequency_hz()),
+            sig4(self.natural_frequency()),
+            sig4(self.damping_ratio()),
+            sig4(tau),
+        )
+    }
+}
+
 /// Eigenvalues of `a` from its real Schur form (scaled and balanced first,
 /// see the crate's shared eigenvalue routine).
 fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
