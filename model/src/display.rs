@@ -25,6 +25,22 @@ pub(crate) fn sig4(x: f64) -> String {
     }
 }
 
+/// `names` joined by `", "`, the first eight then `… (N in all)` when longer.
+pub(crate) fn names(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    let head = names
+        .iter()
+        .take(SHOWN)
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        format!("{head}, … ({} in all)", names.len())
+    } else {
+        head
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::sig4;

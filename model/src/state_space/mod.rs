@@ -590,3 +590,79 @@ impl StateSpace {
         check::overflow("the DC gain", gain)
     }
 }
+
+/// Its sizes, whether it is continuous or sampled (with `ts`), and the
+/// names of its states, inputs and outputs, the first eight of a longer list
+/// followed by `… (N in all)`.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::StateSpace;
+/// use nalgebra::DMatrix;
+///
+/// let sys = StateSpace::new(
+///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+///     DMatrix::zeros(1, 1),
+/// )?
+/// .with_names(["position", "velocity"], ["force"], ["position"])?;
+/// let text = sys.to_string();
+/// assert!(text.starts_with("continuous state space: 2 states, 1 input, 1 output"));
+/// assert!(text.contains("states:  position, velocity"));
+///
+/// let many = StateSpace::new(
+///     DMatrix::identity(10, 10) * 0.5,
+///     DMatrix::zeros(10, 1),
+///     DMatrix::zeros(1, 10),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let mut sampled = many.clone();
+/// sampled.ts = Some(0.01);
+/// let text = sampled.to_string();
+/// assert!(text.starts_with("sampled state space (ts = 0.01000 s): 10 states"));
+/// assert!(text.contains("x0, x1, x2, x3, x4, x5, x6, x7, … (10 in all)"));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl std::fmt::Display for StateSpace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        fn count(n: usize, one: &str) -> String {
+            if n == 1 {
+                format!("1 {one}")
+            } else {
+                format!("{n} {one}s")
+            }
+        }
+        match self.ts {
+            Some(ts) => write!(
+                f,
+                "sampled state space (ts = {} s)",
+                crate::display::sig4(ts)
+            )?,
+            None => write!(f, "continuous state space")?,
+        }
+        writeln!(
+            f,
+            ": {}, {}, {}",
+            count(self.n_states(), "state"),
+            count(self.n_inputs(), "input"),
+            count(self.n_outputs(), "output"),
+        )?;
+        writeln!(
+            f,
+            "  states:  {}",
+            crate::display::names(self.state_names())
+        )?;
+        writeln!(
+            f,
+            "  inputs:  {}",
+            crate::display::names(self.input_names())
+        )?;
+        writeln!(
+            f,
+            "  outputs: {}",
+            crate::display::names(self.output_names())
+        )
+    }
+}
