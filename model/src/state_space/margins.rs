@@ -346,6 +346,79 @@ impl Margins {
     }
 }
 
+/// Three lines: the gain margin as a ratio and in dB, the phase margin in
+/// degrees and the stability margin `min |1 + L|`, each at its frequency in
+/// rad/s, `∞` (no crossing: none) where a margin has no crossover.
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::StateSpace;
+/// use nalgebra::DMatrix;
+///
+/// // L(s) = 2 / (s + 1)^3: gain margin 4 at sqrt 3 rad/s
+/// let lag = StateSpace::new(
+///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
+///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
+///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let text = lag.stability_margins()?.to_string();
+/// assert!(text.contains("gain margin:      4.000 (12.04 dB) at 1.732 rad/s"));
+/// assert!(text.contains("phase margin:"));
+/// assert!(text.contains("stability margin: 0.6000 at 1.225 rad/s"));
+///
+/// // L(s) = 0.5 / (s + 1) never reaches |L| = 1 nor a phase of -180 degrees
+/// let low = StateSpace::new(
+///     DMatrix::from_element(1, 1, -1.0),
+///     DMatrix::from_element(1, 1, 1.0),
+///     DMatrix::from_element(1, 1, 0.5),
+///     DMatrix::zeros(1, 1),
+/// )?;
+/// let text = low.stability_margins()?.to_string();
+/// assert!(text.contains("gain margin:      ∞ (∞ dB), no phase crossover"));
+/// assert!(text.contains("phase margin:     ∞, no gain crossover"));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl std::fmt::Display for Margins {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::display::sig4;
+        fn at(w: Option<f64>, missing: &str) -> String {
+            match w {
+                Some(w) => format!(" at {} rad/s", sig4(w)),
+                None => format!(", no {missing} crossover"),
+            }
+        }
+        writeln!(
+            f,
+            "gain margin:      {} ({} dB){}",
+            sig4(self.gain_margin),
+            sig4(20.0 * self.gain_margin.log10()),
+            at(self.phase_crossover, "phase"),
+        )?;
+        let phase = if self.phase_margin.is_finite() {
+            format!("{}°", sig4(self.phase_margin))
+        } else {
+            sig4(self.phase_margin)
+        };
+        writeln!(
+            f,
+            "phase margin:     {phase}{}",
+            at(self.gain_crossover, "gain")
+        )?;
+        let frequency = if self.stability_margin_frequency.is_finite() {
+            format!(" at {} rad/s", sig4(self.stability_margin_frequency))
+        } else {
+            " as ω -> ∞".to_owned()
+        };
+        writeln!(
+            f,
+            "stability margin: {}{frequency}",
+            sig4(self.stability_margin)
+        )
+    }
+}
+
 impl StateSpace {
     /// The gain, phase and stability margins of this system taken as a SISO
     /// loop transfer `L` (negative feedback `u = -y` around it closes the
