@@ -13,15 +13,18 @@ pub(crate) fn sig4(x: f64) -> String {
     if x == 0.0 {
         return "0".to_owned();
     }
-    let a = x.abs();
-    if (1e-3..1e5).contains(&a) {
-        // decimals so that four significant digits remain (rounding may
-        // carry into a fifth, e.g. 9.9996 -> 10.000, which is harmless)
-        let exponent = a.log10().floor() as i32;
+    // the exponent after rounding to four digits (0.0099999 is 1.000e-2)
+    let scientific = format!("{x:.3e}");
+    let exponent: i32 = scientific
+        .rsplit('e')
+        .next()
+        .and_then(|e| e.parse().ok())
+        .unwrap_or(0);
+    if (-3..5).contains(&exponent) {
         let decimals = (3 - exponent).max(0) as usize;
         format!("{x:.decimals$}")
     } else {
-        format!("{x:.3e}")
+        scientific
     }
 }
 
@@ -54,5 +57,8 @@ mod tests {
         assert_eq!(sig4(12345.6), "12346");
         assert_eq!(sig4(1.23456e-5), "1.235e-5");
         assert_eq!(sig4(f64::INFINITY), "∞");
+        assert_eq!(sig4(0.00999999999), "0.01000");
+        assert_eq!(sig4(99999.9), "1.000e5");
+        assert_eq!(sig4(9.99996), "10.00");
     }
 }

@@ -1324,3 +1324,76 @@ impl<M> Optimum<M> {
         self.quadrature_error
     }
 }
+
+/// A summary: the objective (and where it started), each varied parameter's
+/// value, marked `(on its lower bound)` or `(on its upper bound)` with the
+/// bound's multiplier when active, the active constraints with their
+/// values, limits and multipliers, then the iterations, evaluations and KKT
+/// residual.
+///
+/// # Examples
+///
+/// ```
+/// # let optimum = lumped_model::design::doc_support::solved()?;
+/// let text = optimum.to_string();
+/// assert!(text.starts_with("objective: "));
+/// assert!(text.contains("  k = 5000 (on its lower bound, multiplier "));
+/// assert!(text.contains("  c = 2021\n"));
+/// assert!(text.contains("  ride_rms(travel) = 0.01000 (limit 0.01000), multiplier "));
+/// assert!(text.contains("KKT residual "));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl<M> fmt::Display for Optimum<M> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use crate::display::sig4;
+        writeln!(
+            f,
+            "objective: {} (from {} at the start)",
+            sig4(self.objective),
+            sig4(self.start_objective),
+        )?;
+        writeln!(f, "parameters:")?;
+        for (name, value) in self.values() {
+            write!(f, "  {name} = {}", sig4(value))?;
+            let bound = self.bounds.iter().find(|b| b.parameter == name);
+            if let Some(b) = bound {
+                let side = match b.active {
+                    Some(Side::Lower) => Some("lower"),
+                    Some(Side::Upper) => Some("upper"),
+                    None => None,
+                };
+                if let Some(side) = side {
+                    write!(
+                        f,
+                        " (on its {side} bound, multiplier {})",
+                        sig4(b.multiplier)
+                    )?;
+                }
+            }
+            writeln!(f)?;
+        }
+        writeln!(f, "active constraints:")?;
+        let mut any = false;
+        for c in self.active_constraints() {
+            any = true;
+            writeln!(
+                f,
+                "  {} = {} (limit {}), multiplier {}",
+                c.name,
+                sig4(c.value),
+                sig4(c.limit),
+                sig4(c.multiplier),
+            )?;
+        }
+        if !any {
+            writeln!(f, "  none")?;
+        }
+        writeln!(
+            f,
+            "{} iterations, {} evaluations, KKT residual {}",
+            self.iterations,
+            self.evaluations,
+            sig4(self.kkt_residual),
+        )
+    }
+}
