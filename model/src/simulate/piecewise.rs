@@ -450,6 +450,26 @@ struct Point<'a> {
     e: &'a [f64],
 }
 
+/// The length of an input record with `rows` rows (laid out as `layout`),
+/// or the shape or finiteness error naming it.
+fn checked_record(
+    what: &'static str,
+    record: &DMatrix<f64>,
+    rows: usize,
+    layout: &str,
+) -> Result<usize> {
+    if record.nrows() != rows || record.ncols() == 0 {
+        return Err(Error::Shape {
+            what,
+            expected: format!("{rows} rows ({layout}) and at least one column"),
+            rows: record.nrows(),
+            cols: record.ncols(),
+        });
+    }
+    check::finite(what, record)?;
+    Ok(record.ncols())
+}
+
 /// Simulates `model` with its end-stops exactly ([`SecondOrderModel::end_stops`]),
 /// from rest (`q = q' = 0`), for the input record `inputs` (one row per
 /// input, the displacement inputs then the forces as
@@ -516,18 +536,7 @@ pub fn piecewise<S: SecondOrderModel + ?Sized>(
     let (n, n_w, n_u) = (base.n(), base.kw.ncols(), base.fu.ncols());
     crate::second_order::check_end_stops(&specs, n, n_w)?;
     let n_in = n_w + n_u;
-    if inputs.nrows() != n_in || inputs.ncols() == 0 {
-        return Err(Error::Shape {
-            what: "inputs",
-            expected: format!(
-                "{n_in} rows (displacement inputs, then forces) and at least one column"
-            ),
-            rows: inputs.nrows(),
-            cols: inputs.ncols(),
-        });
-    }
-    check::finite("inputs", inputs)?;
-    let len = inputs.ncols();
+    let len = checked_record("inputs", inputs, n_in, "displacement inputs, then forces")?;
     let p = base.out.n_outputs();
     response::budget(2 * n, n_in, p + specs.len(), len as u128)?;
     let stops: Vec<Stop> = specs.iter().map(Stop::new).collect();
@@ -690,18 +699,12 @@ pub fn piecewise_loop<S: SecondOrderModel + ?Sized>(
         });
     }
     let rows = n_in - controls.len();
-    if disturbances.nrows() != rows || disturbances.ncols() == 0 {
-        return Err(Error::Shape {
-            what: "disturbances",
-            expected: format!(
-                "{rows} rows (the inputs other than the controls, displacements then forces) and at least one column"
-            ),
-            rows: disturbances.nrows(),
-            cols: disturbances.ncols(),
-        });
-    }
-    check::finite("disturbances", disturbances)?;
-    let len = disturbances.ncols();
+    let len = checked_record(
+        "disturbances",
+        disturbances,
+        rows,
+        "the inputs other than the controls, displacements then forces",
+    )?;
     let p = out.n_outputs();
     response::budget(2 * n, n_in, p + specs.len(), len as u128)?;
     let free: Vec<usize> = (0..n_in).filter(|i| !controls_idx.contains(i)).collect();
