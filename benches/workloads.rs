@@ -229,7 +229,7 @@ fn stages(
     model: &impl lumped::SecondOrderModel,
 ) {
     group.bench_function(format!("{name}/modes"), |b| {
-        b.iter(|| black_box(model.undamped_modes()))
+        b.iter(|| black_box(lumped::modal::undamped_of(model)))
     });
     group.bench_function(format!("{name}/zoh_and_integrator"), |b| {
         b.iter(|| black_box(general::family_plant(model)))

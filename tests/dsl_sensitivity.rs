@@ -421,19 +421,19 @@ fn clusters(omega: &[f64]) -> Vec<std::ops::Range<usize>> {
 /// nearest mode) for shapes. Returns the number of (parameter, mode or
 /// cluster) pairs compared.
 fn modal_sensitivities_match_central_differences<T: Slots>(model: &T) -> Result<usize, Error> {
-    let base = model.undamped_modes()?;
+    let base = lumped::modal::undamped_of(model)?;
     let omega: Vec<f64> = base.angular_frequencies().iter().copied().collect();
     let phi = base.shapes().clone();
     let groups = clusters(&omega);
     let lambda_max = omega.iter().fold(0.0f64, |m, w| m.max(w * w));
     let mut checked = 0;
     for name in model.parameter_names() {
-        let s = sensitivity::model_modes(model, name)?;
+        let s = sensitivity::modes_of(model, name)?;
         let x = value(model, name);
         let h = 1e-4 * x.abs().max(1.0);
         let (up, down) = (
-            moved(model, name, h).undamped_modes()?,
-            moved(model, name, -h).undamped_modes()?,
+            lumped::modal::undamped_of(&moved(model, name, h))?,
+            lumped::modal::undamped_of(&moved(model, name, -h))?,
         );
         let d_omega = s.angular_frequencies();
         for group in &groups {
@@ -490,7 +490,7 @@ fn modal_sensitivities_match_central_differences<T: Slots>(model: &T) -> Result<
 
 #[test]
 fn modal_sensitivities_of_the_seed_models() -> Result<(), Error> {
-    let k5 = sensitivity::model_modes(&VehicleCrew::DEFAULT, "k5")?;
+    let k5 = sensitivity::modes_of(&VehicleCrew::DEFAULT, "k5")?;
     assert_eq!(k5.parameter(), "k5");
     assert!(k5.angular_frequencies().iter().any(|v| *v > 0.0));
     // nine modes, the two road wheels one cluster: eight per parameter
@@ -530,7 +530,7 @@ fn unknown_names_list_the_known_ones() {
         Err(Error::UnknownName { known, .. }) if known.is_empty()
     ));
     assert!(matches!(
-        sensitivity::model_modes(&CrewSeat::DEFAULT, "k"),
+        sensitivity::modes_of(&CrewSeat::DEFAULT, "k"),
         Err(Error::UnknownName { .. })
     ));
 }

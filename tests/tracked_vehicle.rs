@@ -60,7 +60,7 @@ fn frequencies(m: DMatrix<f64>, k: DMatrix<f64>) -> Vec<f64> {
 fn symmetric_modes_agree(tracked: TrackedVehicleCrew, two: VehicleCrew) {
     let seven = frequencies(tracked.m(), tracked.k());
     let virtual_stations = frequencies(two.m(), two.k());
-    let modes = lumped::modal::undamped_model(&two).expect("modes");
+    let modes = lumped::modal::undamped_of(&two).expect("modes");
     let mut compared = 0;
     for (j, f) in virtual_stations.iter().enumerate() {
         let shape = modes.shape(j).expect("mode");
@@ -98,11 +98,10 @@ fn pitch_is_softer_on_seven_stations() {
     let pitch = |m: &lumped::modal::UndampedModes| {
         m.frequencies_hz()[m.mode_for_name("theta").expect("pitch")]
     };
-    let seven = lumped::modal::undamped_model(
-        &TrackedVehicleCrew::DEFAULT.with_suspension_values_swapped(),
-    )
-    .expect("modes");
-    let two = lumped::modal::undamped_model(&VehicleCrew::DEFAULT.with_suspension_values_swapped())
+    let seven =
+        lumped::modal::undamped_of(&TrackedVehicleCrew::DEFAULT.with_suspension_values_swapped())
+            .expect("modes");
+    let two = lumped::modal::undamped_of(&VehicleCrew::DEFAULT.with_suspension_values_swapped())
         .expect("modes");
     // the pitch stiffness is 4/9, so the (suspension-dominated) pitch
     // frequency drops by roughly 2/3

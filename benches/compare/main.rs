@@ -232,9 +232,9 @@ fn general_entries() -> Vec<Entry> {
         entries.extend(run(
             &format!("W3 DARE n={n}"),
             || general::w3(&system),
-            |x| {
+            |sol| {
                 // row-major, as numpy's reshape(-1)
-                json::object(&[("x", json::nums(x.transpose().iter().copied()))])
+                json::object(&[("x", json::nums(sol.x().transpose().iter().copied()))])
             },
         ));
     }

@@ -2,7 +2,7 @@
 //! path a user writes. Shared by the criterion benches and the comparison
 //! harness.
 
-use lumped::control::{augment_integral, dare, dlqr, place};
+use lumped::control::{RiccatiSolution, augment_integral, dare, dlqr, place};
 use lumped::metrics::{StepInfo, StepInfoSettings};
 use lumped::modal::{self, DampedMode, UndampedModes};
 use lumped::models::{CrewSeat, VehicleCrew};
@@ -27,7 +27,7 @@ pub struct Modal {
 /// from `M` and `K`, damped modes of the physical realization `[q; q']`.
 pub fn w1() -> Result<Modal> {
     let model = VehicleCrew::DEFAULT;
-    let undamped = model.undamped_modes()?;
+    let undamped = lumped::modal::undamped_of(&model)?;
     let damped = modal::damped(&model.physical()?.a)?;
     Ok(Modal { undamped, damped })
 }
@@ -115,7 +115,7 @@ pub fn w2() -> Result<Design> {
 }
 
 /// W3: the stabilizing DARE solution of `system = [A, B, Q, R]`.
-pub fn w3(system: &[DMatrix<f64>; 4]) -> Result<DMatrix<f64>> {
+pub fn w3(system: &[DMatrix<f64>; 4]) -> Result<RiccatiSolution> {
     let [a, b, q, r] = system;
     dare(a, b, q, r)
 }
@@ -216,7 +216,7 @@ pub struct FamilyDesign {
 /// only the travel, so the step records no states
 /// (`StepSettings::without_states`).
 pub fn design_loop(model: &impl SecondOrderModel) -> Result<FamilyDesign> {
-    let modes = model.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(model)?;
     let aug = family_plant(model)?;
     let gain = family_gain(&aug)?;
     let closed = family_closed_loop(&aug, &gain)?;

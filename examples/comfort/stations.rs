@@ -27,7 +27,7 @@ pub fn seven_stations() -> TrackedVehicleCrew {
 /// Undamped natural frequency (Hz) of the mode in which `coordinate`
 /// holds the largest share of kinetic energy.
 pub fn mode_hz<M: SecondOrderModel>(model: &M, coordinate: &str) -> Result<f64> {
-    let modes = model.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(model)?;
     Ok(modes.frequencies_hz()[modes.mode_for_name(coordinate)?])
 }
 

@@ -136,7 +136,7 @@ pub fn lqr_design(seat: &CrewSeat, weights: &Bryson) -> Result<LqrDesign> {
     let lqr = dlqr(&force.a, &force.b, &q, &r)?;
     Ok(LqrDesign {
         gain: lqr.gain().clone(),
-        closed_loop: sorted(lqr.closed_loop_poles()),
+        closed_loop: sorted(lqr.closed_loop_poles().to_vec()),
         residual: lqr.residual(),
     })
 }

@@ -17,7 +17,7 @@ pub struct ModeRow {
 
 /// Undamped modes of `M q'' + K q = 0`, ascending.
 pub fn undamped_modes(model: &VehicleCrew) -> Result<Vec<ModeRow>> {
-    let modes = model.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(model)?;
     let hz = modes.frequencies_hz();
     let rows = (0..modes.len())
         .map(|i| {
@@ -132,7 +132,7 @@ pub fn readings() -> Vec<Reading> {
 
 /// Chassis modes of `model`.
 pub fn chassis_modes(model: &VehicleCrew) -> Result<ChassisModes> {
-    let modes = model.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(model)?;
     let hz = modes.frequencies_hz();
     let bounce_hz = hz[modes.mode_for_name("y")?];
     let pitch_hz = hz[modes.mode_for_name("theta")?];

@@ -2,7 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use lumped::SecondOrderModel;
 use lumped::models::{
     PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, VehicleCrew, paper_bump,
 };
@@ -57,7 +56,7 @@ pub fn print_modes(vehicle: &VehicleCrew) -> AnyResult<()> {
 }
 
 pub fn plot_mode_shapes(dir: &Path, vehicle: &VehicleCrew) -> AnyResult<PathBuf> {
-    let modes = vehicle.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(vehicle)?;
     let hz = modes.frequencies_hz();
     let names: Vec<String> = (0..4)
         .map(|i| format!("mode {} ({:.3} Hz)", i + 1, hz[i]))

@@ -109,6 +109,21 @@ pub(crate) fn sampling_time(ts: f64) -> Result<()> {
     }
 }
 
+/// Fails with [`Error::InvalidArgument`] (`"omega"`) at the first frequency
+/// that is negative or not finite.
+pub(crate) fn frequencies(omega: &[f64]) -> Result<()> {
+    match omega.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
+        None => Ok(()),
+        Some(k) => Err(Error::InvalidArgument {
+            name: "omega",
+            reason: format!(
+                "omega[{k}] = {}: frequencies must be finite and non-negative (rad/s)",
+                omega[k]
+            ),
+        }),
+    }
+}
+
 /// Fails with [`Error::InvalidArgument`] at the first index `>= len`.
 pub(crate) fn indices(name: &'static str, indices: &[usize], len: usize) -> Result<()> {
     match indices.iter().find(|&&i| i >= len) {

@@ -23,6 +23,7 @@ mod second_order;
 pub mod sensitivity;
 pub mod simulate;
 mod state_space;
+mod units;
 
 pub use error::{Error, Result};
 pub use linalg::expm::expm;

@@ -237,7 +237,7 @@ fn dlqr_matches_python_control() -> Result<(), Error> {
         let lqr = dlqr_cross(&a, &b, &q, &r, &s)?;
         let (k_ref, x_ref) = (matrix(&case["k"]), matrix(&case["x"]));
         let dk = (lqr.gain() - &k_ref).norm() / k_ref.norm();
-        let dx = (lqr.riccati() - &x_ref).norm() / x_ref.norm();
+        let dx = (lqr.x() - &x_ref).norm() / x_ref.norm();
         let res_ref = case["residual"].as_f64().expect("residual");
         let res_slycot = case["residual_slycot"].as_f64().expect("residual");
         println!(

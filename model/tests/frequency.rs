@@ -130,7 +130,7 @@ fn an_undamped_mode_on_a_frequency_is_an_error_at_every_scale() {
                     })
                     .and_then(|s| s.with_outputs(["x2"], out))
                     .expect("model");
-                let modes = lumped_model::modal::undamped_model(&sys).expect("modes");
+                let modes = lumped_model::modal::undamped_of(&sys).expect("modes");
                 for &omega in modes.angular_frequencies().iter() {
                     if let Ok(r) = sys.frequency_response(&[omega]) {
                         wrong.push(format!(

@@ -102,13 +102,7 @@ impl AllFinite for DampedMode {
     }
 }
 
-impl AllFinite for control::Lqr {
-    fn all_finite(&self) -> bool {
-        self.gain().all_finite() && self.riccati().all_finite() && self.residual().is_finite()
-    }
-}
-
-impl AllFinite for control::CareSolution {
+impl AllFinite for control::RiccatiSolution {
     fn all_finite(&self) -> bool {
         self.x().all_finite()
             && self.gain().all_finite()
@@ -282,7 +276,7 @@ proptest! {
         probe("state_feedback", s, || s.state_feedback(&k_gain))?;
         probe("similarity", s, || s.similarity(&t))?;
         probe("with_outputs", s, || s.with_outputs(s.c.clone(), s.d.clone()))?;
-        probe("modal::damped_system", s, || modal::damped_system(s))?;
+        probe("modal::damped_of", s, || modal::damped_of(s))?;
         probe("modal::damped", &s.a, || modal::damped(&s.a))?;
         probe("modal::damped_discrete", &s.a, || modal::damped_discrete(&s.a, 0.01))?;
         probe("control::augment_integral", s, || control::augment_integral(s, &[0]))?;

@@ -31,7 +31,7 @@ fn matches_python_control() {
         let p_err = relative_error(kf.covariance(), &m("p"));
         let want_poles = complex_list(&case["poles"]);
         let size = want_poles.iter().fold(0.0_f64, |s, p| s.max(p.norm()));
-        let pole_err = match_error(kf.poles(), &want_poles) / size;
+        let pole_err = match_error(kf.closed_loop_poles(), &want_poles) / size;
         eprintln!(
             "{name}: |L - L_pc| {gain_err:.1e}, |P - P_pc| {p_err:.1e}, poles {pole_err:.1e}, residual {:.1e}",
             kf.residual()
@@ -44,16 +44,22 @@ fn matches_python_control() {
             assert!(m_err < 1e-9, "{name}: filter gain {m_err:e}");
             // the predictor gain is A times the current-estimator gain
             assert!(relative_error(&(&a * kf.filter_gain().unwrap()), kf.gain()) < 1e-12);
-            assert!(kf.poles().iter().all(|z| z.norm() < 1.0), "{name}");
+            assert!(
+                kf.closed_loop_poles().iter().all(|z| z.norm() < 1.0),
+                "{name}"
+            );
         } else {
             assert!(kf.filter_gain().is_none());
-            assert!(kf.poles().iter().all(|s| s.re < 0.0), "{name}");
+            assert!(kf.closed_loop_poles().iter().all(|s| s.re < 0.0), "{name}");
         }
         // the poles are those of A - L C
         let closed = &a - kf.gain() * &c;
         let eig = closed.complex_eigenvalues();
         let eig: Vec<_> = eig.iter().copied().collect();
-        assert!(match_error(kf.poles(), &eig) < 1e-8 * size, "{name}");
+        assert!(
+            match_error(kf.closed_loop_poles(), &eig) < 1e-8 * size,
+            "{name}"
+        );
         assert_eq!(kf.covariance(), &kf.covariance().transpose(), "{name}");
     }
 }
@@ -71,7 +77,7 @@ fn scalar_closed_forms() {
         assert!(err < 1e-14, "p {err:e}");
         assert!((kf.gain()[(0, 0)] - a * p / (p + r)).abs() < 1e-14 * a.abs().max(1.0));
         assert!((kf.filter_gain().unwrap()[(0, 0)] - p / (p + r)).abs() < 1e-14);
-        assert!((kf.poles()[0].re - a * r / (p + r)).abs() < 1e-14);
+        assert!((kf.closed_loop_poles()[0].re - a * r / (p + r)).abs() < 1e-14);
     }
     // x' = a x + w, y = x + v: 2 a p - p^2 / r + q = 0, p = r (a + sqrt(a^2 + q / r))
     for (a, q, r) in [(-1.0, 1.0, 1.0), (2.0, 0.5, 4.0), (0.0, 3.0, 0.01)] {
@@ -79,7 +85,7 @@ fn scalar_closed_forms() {
         let p = r * (a + (a * a + q / r).sqrt());
         assert!((kf.covariance()[(0, 0)] - p).abs() < 1e-13 * p);
         assert!((kf.gain()[(0, 0)] - p / r).abs() < 1e-13 * p / r);
-        assert!((kf.poles()[0].re - (a - p / r)).abs() < 1e-13 * (p / r));
+        assert!((kf.closed_loop_poles()[0].re - (a - p / r)).abs() < 1e-13 * (p / r));
     }
 }
 
@@ -174,7 +180,11 @@ fn undetectable_mode_is_named() {
     // an unobservable but stable mode is fine
     let a = DMatrix::from_row_slice(2, 2, &[0.5, 0.0, 0.0, 0.3]);
     let kf = dlqe(&a, &g, &c, &qn, &rn).unwrap();
-    assert!(kf.poles().iter().any(|z| (z.re - 0.3).abs() < 1e-12));
+    assert!(
+        kf.closed_loop_poles()
+            .iter()
+            .any(|z| (z.re - 0.3).abs() < 1e-12)
+    );
 }
 
 #[test]

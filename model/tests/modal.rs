@@ -34,7 +34,7 @@ fn single_dof_undamped_and_damped() {
     let sys = single_dof(m, c, k);
     let wn = (k / m).sqrt();
     let zeta = c / (2.0 * (k * m).sqrt());
-    let modes = sys.undamped_modes().unwrap();
+    let modes = lumped_model::modal::undamped_of(&sys).unwrap();
     assert_relative_eq!(modes.angular_frequencies()[0], wn, max_relative = 1e-14);
     assert_relative_eq!(
         modes.frequencies_hz()[0],
@@ -141,7 +141,7 @@ fn energy_shares_sum_to_one_and_locate_the_modes() {
         .unwrap()
         .with_coordinate_names(["body", "wheel"])
         .unwrap();
-    let modes = modal::undamped_model(&sys).unwrap();
+    let modes = modal::undamped_of(&sys).unwrap();
     for j in 0..2 {
         assert_relative_eq!(modes.energy_shares().column(j).sum(), 1.0, epsilon = 1e-13);
     }
@@ -374,13 +374,10 @@ fn damped_system_dispatches_on_the_sampling_time() {
     let b = DMatrix::from_column_slice(2, 1, &[0.0, 1.0]);
     let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
     let sys = StateSpace::new(a.clone(), b.clone(), c.clone(), DMatrix::zeros(1, 1)).unwrap();
-    assert_eq!(
-        modal::damped_system(&sys).unwrap(),
-        modal::damped(&a).unwrap()
-    );
+    assert_eq!(modal::damped_of(&sys).unwrap(), modal::damped(&a).unwrap());
     let dsys = StateSpace::new_discrete(a.clone() * 0.01, b, c, DMatrix::zeros(1, 1), 0.5).unwrap();
     assert_eq!(
-        modal::damped_system(&dsys).unwrap(),
+        modal::damped_of(&dsys).unwrap(),
         modal::damped_discrete(&dsys.a, 0.5).unwrap()
     );
 }
@@ -414,9 +411,9 @@ fn undamped_model_carries_names_and_checks_the_model() {
         .unwrap()
         .with_coordinate_names(["a", "b", "c"])
         .unwrap();
-    let modes = modal::undamped_model(&sys).unwrap();
+    let modes = modal::undamped_of(&sys).unwrap();
     assert_eq!(modes.coordinate_names().unwrap(), ["a", "b", "c"]);
-    assert_eq!(modes, sys.undamped_modes().unwrap());
+    assert_eq!(modes, lumped_model::modal::undamped_of(&sys).unwrap());
     // the lowest mode of a fixed-free chain lives at the free end
     assert_eq!(modes.dominant_name(0), Some("c"));
     assert_eq!(modes.len(), 3);

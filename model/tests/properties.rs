@@ -140,7 +140,7 @@ proptest! {
     fn undamped_modes_reconstruct_the_eigenproblem(model in model()) {
         let Model { sys, n } = model;
         let (m, k) = (sys.m(), sys.k());
-        let modes = sys.undamped_modes().unwrap();
+        let modes = lumped_model::modal::undamped_of(&sys).unwrap();
         let w = modes.angular_frequencies();
         prop_assert!(w.iter().all(|w| w.is_finite() && *w > 0.0), "{w}");
         prop_assert!(w.as_slice().windows(2).all(|p| p[0] <= p[1]));
@@ -161,7 +161,7 @@ proptest! {
     fn damped_modes_without_damping_are_the_undamped_ones(model in model()) {
         let Model { sys, .. } = model;
         let undamped = SecondOrderSystem::new(sys.m(), sys.c() * 0.0, sys.k()).unwrap();
-        let modes = undamped.undamped_modes().unwrap();
+        let modes = lumped_model::modal::undamped_of(&undamped).unwrap();
         let damped = modal::damped(&undamped.physical().unwrap().a).unwrap();
         prop_assert_eq!(damped.len(), modes.len());
         for (d, w) in damped.iter().zip(modes.angular_frequencies().iter()) {

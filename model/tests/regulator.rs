@@ -165,8 +165,8 @@ fn seat_with_integral_action_separates() {
         .unwrap();
     let closed = connect(&[&plant, &ctrl], &["ref(travel)", "U"], &["travel", "u"]).unwrap();
     let got = closed.poles().unwrap();
-    let mut want = lqr.closed_loop_poles();
-    want.extend_from_slice(kf.poles());
+    let mut want = lqr.closed_loop_poles().to_vec();
+    want.extend_from_slice(kf.closed_loop_poles());
     let err = match_error(&got, &want);
     eprintln!("seat at 0.5 ms with integral action: separation {err:.1e}");
     assert!(err < 1e-10, "{err:e}");
@@ -211,7 +211,7 @@ fn continuous_without_integral_separates() {
     assert_eq!(ctrl.ts, None);
     let closed = connect(&[&plant, &ctrl], &[], &["x"]).unwrap();
     let mut want = lqr.closed_loop_poles().to_vec();
-    want.extend_from_slice(kf.poles());
+    want.extend_from_slice(kf.closed_loop_poles());
     let err = match_error(&closed.poles().unwrap(), &want) / size(&want);
     assert!(err < 1e-10, "{err:e}");
 }

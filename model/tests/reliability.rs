@@ -217,7 +217,7 @@ fn entry_point_errors(sys: &StateSpace) -> Vec<(&'static str, Option<lumped_mode
             sys.with_outputs(DMatrix::zeros(1, 2), DMatrix::zeros(1, 1))
                 .err(),
         ),
-        ("modal::damped_system", modal::damped_system(sys).err()),
+        ("modal::damped_of", modal::damped_of(sys).err()),
         (
             "control::augment_integral",
             control::augment_integral(&sampled, &[0]).err(),

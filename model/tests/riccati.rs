@@ -41,7 +41,7 @@ fn scalar_dare_matches_closed_form() -> Result<(), Error> {
         (-1.5, 0.3, 0.01, 10.0),
         (0.0, 1.0, 1.0, 1.0),
     ] {
-        let x = dare(&scalar(a), &scalar(b), &scalar(q), &scalar(r))?[(0, 0)];
+        let x = dare(&scalar(a), &scalar(b), &scalar(q), &scalar(r))?.x()[(0, 0)];
         let expected = scalar_root(a, b, q, r, 0.0);
         assert!(
             (x - expected).abs() <= 1e-14 * expected.abs().max(1.0),
@@ -75,7 +75,7 @@ fn scalar_dare_with_cross_term_matches_closed_form() -> Result<(), Error> {
         assert!((sol.gain()[(0, 0)] - k).abs() <= 1e-14 * k.abs().max(1.0));
         assert!((sol.closed_loop_poles()[0].re - (a - b * k)).abs() < 1e-14);
         assert!(
-            dare_cross(&scalar(a), &scalar(b), &scalar(q), &scalar(r), &scalar(s))?[(0, 0)] - x
+            dare_cross(&scalar(a), &scalar(b), &scalar(q), &scalar(r), &scalar(s))?.x()[(0, 0)] - x
                 == 0.0
         );
     }
@@ -401,7 +401,7 @@ fn scalar_unweighted_unstable_mode_gives_x_3_and_k_1_5() -> Result<(), Error> {
     // x = 4x - 4x^2/(1 + x): x (x - 3) = 0, the stabilizing root is 3,
     // k = 2x/(1 + x) = 1.5 and the closed loop 2 - 1.5 = 0.5
     let lqr = lumped_model::control::dlqr(&scalar(2.0), &scalar(1.0), &scalar(0.0), &scalar(1.0))?;
-    assert!((lqr.riccati()[(0, 0)] - 3.0).abs() < 1e-14);
+    assert!((lqr.x()[(0, 0)] - 3.0).abs() < 1e-14);
     assert!((lqr.gain()[(0, 0)] - 1.5).abs() < 1e-14);
     assert!((lqr.closed_loop_poles()[0].re - 0.5).abs() < 1e-14);
     Ok(())

@@ -137,8 +137,8 @@ impl SecondOrderModel for Chain {
 fn central_difference(model: &Chain, name: &str) -> (DMatrix<f64>, DMatrix<f64>) {
     let p = model.value(name);
     let h = 1e-5 * p;
-    let up = model.with(name, p + h).undamped_modes().expect("modes");
-    let down = model.with(name, p - h).undamped_modes().expect("modes");
+    let up = lumped_model::modal::undamped_of(&model.with(name, p + h)).expect("modes");
+    let down = lumped_model::modal::undamped_of(&model.with(name, p - h)).expect("modes");
     let omega = (up.angular_frequencies() - down.angular_frequencies()) / (2.0 * h);
     let shapes = (up.shapes() - down.shapes()) / (2.0 * h);
     (
@@ -148,9 +148,9 @@ fn central_difference(model: &Chain, name: &str) -> (DMatrix<f64>, DMatrix<f64>)
 }
 
 fn assert_matches_finite_differences(model: &Chain) {
-    let modes = model.undamped_modes().expect("modes");
+    let modes = lumped_model::modal::undamped_of(model).expect("modes");
     for name in model.parameter_names() {
-        let exact = sensitivity::model_modes(model, name).expect("sensitivity");
+        let exact = sensitivity::modes_of(model, name).expect("sensitivity");
         let (omega, shapes) = central_difference(model, name);
         for j in 0..model.n() {
             let (e, f) = (exact.angular_frequencies()[j], omega[j]);
@@ -188,9 +188,9 @@ fn single_mass_is_analytic() -> lumped_model::Result<()> {
         k: vec![100.0],
     };
     let w = 5.0;
-    let dk = sensitivity::model_modes(&chain, "k[0]")?;
+    let dk = sensitivity::modes_of(&chain, "k[0]")?;
     assert!((dk.angular_frequencies()[0] - 1.0 / (2.0 * 4.0 * w)).abs() < 1e-15);
-    let dm = sensitivity::model_modes(&chain, "m[0]")?;
+    let dm = sensitivity::modes_of(&chain, "m[0]")?;
     assert!((dm.angular_frequencies()[0] + w / (2.0 * 4.0)).abs() < 1e-15);
     // phi = 1/sqrt(m): dphi/dm = -1/(2 m^1.5); dphi/dk = 0
     assert!((dm.shape(0)?[0] + 0.5 * 4f64.powf(-1.5)).abs() < 1e-15);
@@ -232,7 +232,7 @@ fn unknown_parameters_and_rigid_modes_are_errors() {
         m: vec![1.0, 1.0],
         k: vec![1.0, 1.0],
     };
-    match sensitivity::model_modes(&chain, "c[0]") {
+    match sensitivity::modes_of(&chain, "c[0]") {
         Err(Error::UnknownName {
             kind: "parameter",
             known,
@@ -265,7 +265,7 @@ proptest! {
             m: masses[..n].iter().map(|e| 10f64.powf(*e)).collect(),
             k: springs[..n].iter().map(|e| 1e3 * 10f64.powf(*e)).collect(),
         };
-        let lambda = chain.undamped_modes().expect("modes").angular_frequencies().map(|w| w * w);
+        let lambda = lumped_model::modal::undamped_of(&chain).expect("modes").angular_frequencies().map(|w| w * w);
         // well separated frequencies only: near-repeated shapes are ill-conditioned for differences
         let gap = lambda.as_slice().windows(2).map(|p| (p[1] - p[0]) / p[1]).fold(1.0, f64::min);
         prop_assume!(gap > 1e-2);
@@ -566,7 +566,7 @@ fn an_undamped_resonance_on_a_node_is_an_error() {
     let model = Mount {
         p: [20.0, 60.0, 8.0e4, 3.0e4, 0.0, 0.0],
     };
-    let modes = lumped_model::modal::undamped_model(&model).expect("modes");
+    let modes = lumped_model::modal::undamped_of(&model).expect("modes");
     let omega = 2.0 * std::f64::consts::PI * modes.frequencies_hz()[0];
     let node = sensitivity::SpectralNode {
         omega,
@@ -600,7 +600,7 @@ fn an_undamped_mode_on_a_node_is_an_error_at_every_scale() {
                         0.0,
                     ],
                 };
-                let modes = lumped_model::modal::undamped_model(&model).expect("modes");
+                let modes = lumped_model::modal::undamped_of(&model).expect("modes");
                 for &omega in modes.angular_frequencies().iter() {
                     let node = sensitivity::SpectralNode {
                         omega,

@@ -103,7 +103,7 @@ two_station_vehicle! {
 /// use lumped::models::VehicleCrew;
 ///
 /// assert_eq!(VehicleCrew::N, 9);
-/// let modes = VehicleCrew::DEFAULT.undamped_modes()?;
+/// let modes = lumped::modal::undamped_of(&VehicleCrew::DEFAULT)?;
 /// let bounce = modes.mode_for_name("y")?;
 /// assert!((modes.frequencies_hz()[bounce] - 0.3760).abs() < 5e-5); // Table 3 as printed
 /// # Ok::<(), lumped::Error>(())

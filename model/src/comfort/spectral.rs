@@ -6,6 +6,8 @@ use nalgebra::Complex;
 
 use super::Weighting;
 use crate::road::RoadInput;
+use crate::state_space::names::position;
+use crate::units::omega_of_hz;
 use crate::{Error, Result, SecondOrderModel, StateSpace};
 
 /// Relative tolerance of the integral (the quadrature's estimate of its
@@ -159,13 +161,7 @@ pub trait RideSystem {
 impl<M: SecondOrderModel + ?Sized> RideSystem for M {
     fn ride_channel(&self, output: &str, wheels: &[&str]) -> Result<RideChannel> {
         let outputs = self.output_names();
-        let Some(output) = outputs.iter().position(|o| *o == output) else {
-            return Err(Error::UnknownName {
-                kind: "output",
-                name: output.to_owned(),
-                known: outputs.iter().map(|s| (*s).to_owned()).collect(),
-            });
-        };
+        let output = position("output", &outputs, output)?;
         let displacements = self.displacement_input_names();
         let forces = self.force_input_names();
         let inputs = wheels
@@ -390,7 +386,7 @@ impl<'a> Integrand<'a> {
     /// integral such a value is negligible and kept). A discrete channel
     /// has the aliased road PSD and no power above `fs / 2`.
     fn spectrum(&self, f_hz: &[f64], coherent: bool, strict: bool) -> Result<Vec<f64>> {
-        let omega: Vec<f64> = f_hz.iter().map(|f| 2.0 * PI * f).collect();
+        let omega: Vec<f64> = f_hz.iter().copied().map(omega_of_hz).collect();
         let fr = self.channel.system.frequency_response(&omega)?;
         f_hz.iter()
             .zip(&omega)

@@ -1,12 +1,13 @@
 //! The frequency weightings of ISO 2631-1 and ISO 2631-4 as ISO 8041 defines
 //! them: a product of second-order factors.
 
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 use nalgebra::{Complex, DMatrix};
 
 use crate::StateSpace;
 use crate::linalg::balance;
+use crate::units::omega_of_hz;
 
 /// A frequency weighting of ISO 2631-1:1997 (Annex A) or ISO 2631-4:2001
 /// (`Wb`), with the parameters of ISO 8041:2005's table of frequency-weighting
@@ -110,10 +111,6 @@ impl Section {
     }
 }
 
-fn omega(f: f64) -> f64 {
-    2.0 * PI * f
-}
-
 impl Weighting {
     /// Every weighting, in the order of the enum.
     pub const ALL: [Weighting; 7] = [
@@ -166,7 +163,7 @@ impl Weighting {
     /// The second-order factors of the weighting and its gain `K`.
     pub(super) fn sections(self) -> (Vec<Section>, f64) {
         let p = self.parameters();
-        let (w1, w2) = (omega(p.f1), omega(p.f2));
+        let (w1, w2) = (omega_of_hz(p.f1), omega_of_hz(p.f2));
         let mut sections = vec![
             Section {
                 num: [1.0, 0.0, 0.0],
@@ -178,16 +175,16 @@ impl Weighting {
             },
         ];
         if let Some((f4, q4)) = p.transition {
-            let w4 = omega(f4);
+            let w4 = omega_of_hz(f4);
             // (1 + s/ω3) ω4² / (s² + ω4 s/Q4 + ω4²)
-            let b1 = p.f3.map_or(0.0, |f3| w4 * w4 / omega(f3));
+            let b1 = p.f3.map_or(0.0, |f3| w4 * w4 / omega_of_hz(f3));
             sections.push(Section {
                 num: [0.0, b1, w4 * w4],
                 den: [w4 / q4, w4 * w4],
             });
         }
         if let Some(((f5, q5), (f6, q6))) = p.step {
-            let (w5, w6) = (omega(f5), omega(f6));
+            let (w5, w6) = (omega_of_hz(f5), omega_of_hz(f6));
             // (s² + ω5 s/Q5 + ω5²) / (s² + ω6 s/Q6 + ω6²)
             sections.push(Section {
                 num: [1.0, w5 / q5, w5 * w5],
@@ -221,7 +218,7 @@ impl Weighting {
     /// assert!((p - m.conj()).norm() < 1e-15);
     /// ```
     pub fn response(self, f_hz: f64) -> Complex<f64> {
-        let s = Complex::new(0.0, omega(f_hz));
+        let s = Complex::new(0.0, omega_of_hz(f_hz));
         let (sections, k) = self.sections();
         sections
             .iter()
@@ -304,7 +301,7 @@ mod tests {
             let sys = w.state_space();
             let n = sys.n_states();
             for f in [0.01, 0.1, 0.5, 1.0, 4.0, 16.0, 80.0, 400.0] {
-                let s = Complex::new(0.0, omega(f));
+                let s = Complex::new(0.0, omega_of_hz(f));
                 let a = sys.a.map(|v| Complex::new(v, 0.0));
                 let b = sys.b.map(|v| Complex::new(v, 0.0));
                 let lhs = DMatrix::<Complex<f64>>::identity(n, n) * s - a;

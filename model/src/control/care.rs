@@ -1,4 +1,4 @@
-//! The continuous algebraic Riccati equation (CARE) and the continuous LQR.
+//! The continuous algebraic Riccati equation (CARE).
 //!
 //! ```text
 //! A'X + XA - X B R^-1 B' X + Q = 0
@@ -36,13 +36,14 @@
 //! The tests replay the CAREX collection (Benner, Laub, Mehrmann, TU Chemnitz
 //! SPC 95_22, 1995) as SciPy's test-suite states it.
 
-use nalgebra::{Cholesky, Complex, DMatrix};
+use nalgebra::{Cholesky, DMatrix};
 
 use super::controllability::staircase;
 use super::fmt_complex;
 use super::riccati::Dare;
 use super::sda::doubling;
 use super::sign::sign_function_solution;
+use super::solution::RiccatiSolution;
 use crate::linalg::lyapunov::{Kind, Lyapunov};
 use crate::linalg::{Order, eigenvalues, solve, sym};
 use crate::{Error, Result, check};
@@ -66,64 +67,6 @@ const RESIDUAL_LIMIT: f64 = 1.490_116_119_384_765_6e-8;
 const REFINEMENT: &str =
     "Newton-Kleinman refinement of the CARE to relative residual 1.49e-8 (sqrt eps)";
 
-/// The stabilizing solution of a CARE with its gain, closed-loop poles and
-/// residual (see [`care`]).
-///
-/// # Examples
-///
-/// ```
-/// use lumped_model::control::care;
-/// use nalgebra::DMatrix;
-///
-/// // x' = x + u, cost x^2 + u^2: x^2 - 2x - 1 = 0, X = 1 + sqrt 2, K = X, pole 1 - K = -sqrt 2
-/// let one = DMatrix::from_element(1, 1, 1.0);
-/// let sol = care(&one, &one, &one, &one)?;
-/// let x = 1.0 + 2f64.sqrt();
-/// assert!((sol.x()[(0, 0)] - x).abs() < 1e-14);
-/// assert!((sol.gain()[(0, 0)] - x).abs() < 1e-14);
-/// assert!((sol.closed_loop_poles()[0].re + 2f64.sqrt()).abs() < 1e-14);
-/// assert!(sol.residual() < 1e-15);
-/// assert!(sol.refinements() <= 4);
-/// # Ok::<(), lumped_model::Error>(())
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct CareSolution {
-    x: DMatrix<f64>,
-    gain: DMatrix<f64>,
-    poles: Vec<Complex<f64>>,
-    residual: f64,
-    refinements: usize,
-}
-
-impl CareSolution {
-    /// The stabilizing solution `X` (symmetric, `n x n`).
-    pub fn x(&self) -> &DMatrix<f64> {
-        &self.x
-    }
-
-    /// The optimal gain `K = R^-1 B'X` (`m x n`) of the feedback `u = -K x`.
-    pub fn gain(&self) -> &DMatrix<f64> {
-        &self.gain
-    }
-
-    /// Eigenvalues of `A - B K`, ascending real part; all in the open left half-plane.
-    pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
-        &self.poles
-    }
-
-    /// Relative residual
-    /// `||F(X)||_F / (||A'X||_F + ||XA||_F + ||X B R^-1 B' X||_F + ||Q||_F)`
-    /// with `F(X) = A'X + XA - X B R^-1 B' X + Q`.
-    pub fn residual(&self) -> f64 {
-        self.residual
-    }
-
-    /// Newton-Kleinman refinement steps kept after the doubling.
-    pub fn refinements(&self) -> usize {
-        self.refinements
-    }
-}
-
 /// The stabilizing solution of the continuous algebraic Riccati equation
 /// `A'X + XA - X B R^-1 B' X + Q = 0` (SciPy's `solve_continuous_are`,
 /// MATLAB's `icare`), with gain `K = R^-1 B'X`, closed-loop poles and
@@ -141,7 +84,7 @@ impl CareSolution {
 ///   imaginary axis (a mode on the axis that `Q` does not see);
 /// * [`Error::NoConvergence`] when the doubling does not converge, or when
 ///   no attempt (every Cayley parameter, then the matrix sign function)
-///   brings the relative residual (see [`CareSolution::residual`]) down to
+///   brings the relative residual (see [`RiccatiSolution::residual`]) down to
 ///   `sqrt(eps) = 1.49e-8` after its Newton-Kleinman steps: the algorithm
 ///   names that threshold and `residual` is the smallest one reached (`X`
 ///   is then not determined in double precision, as for a random `100 x 3`
@@ -173,12 +116,12 @@ pub fn care(
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<CareSolution> {
+) -> Result<RiccatiSolution> {
     let data = Data::checked(a, b, q, r)?;
     let mut last = None;
     // the smallest residual above the limit, should no attempt reach it
     let mut inaccurate: Option<f64> = None;
-    let mut keep = |sol: CareSolution| -> Option<CareSolution> {
+    let mut keep = |sol: RiccatiSolution| -> Option<RiccatiSolution> {
         if sol.residual <= RESIDUAL_LIMIT {
             return Some(sol);
         }
@@ -205,7 +148,7 @@ pub fn care(
     // Hamiltonian, refined
     if let Some(x) = sign_function_solution(data.a, &data.g, &data.q)
         && let Ok((x, refinements)) = data.refine(x)
-        && let Ok(sol) = data.finish(x, refinements)
+        && let Ok(sol) = data.finish(x, 0, refinements)
         && let Some(sol) = keep(sol)
     {
         return Ok(sol);
@@ -220,43 +163,6 @@ pub fn care(
     Err(data.explain_failure(last))
 }
 
-/// The continuous linear-quadratic regulator: for `x' = A x + B u` and the
-/// cost `J = integral x'Qx + u'Ru dt`, the feedback `u = -K x` with
-/// `K = R^-1 B'X` and `X` the stabilizing solution of the CARE (MATLAB's
-/// and python-control's `lqr`). The result carries the gain, `X`, the
-/// closed-loop poles and the residual.
-///
-/// # Errors
-///
-/// As [`care`].
-///
-/// # Examples
-///
-/// ```
-/// use lumped_model::control::lqr;
-/// use nalgebra::DMatrix;
-///
-/// // m x'' = u with cost x^2 + r u^2: K = [1/sqrt r, sqrt(2 m / sqrt r)]
-/// let (m, r) = (2.0_f64, 0.01_f64);
-/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
-/// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0 / m]);
-/// let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
-/// let design = lqr(&a, &b, &q, &DMatrix::from_element(1, 1, r))?;
-/// let k = design.gain();
-/// assert!((k[(0, 0)] - 1.0 / r.sqrt()).abs() < 1e-11);
-/// assert!((k[(0, 1)] - (2.0 * m / r.sqrt()).sqrt()).abs() < 1e-11);
-/// assert!(design.closed_loop_poles().iter().all(|p| p.re < 0.0));
-/// # Ok::<(), lumped_model::Error>(())
-/// ```
-pub fn lqr(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-) -> Result<CareSolution> {
-    care(a, b, q, r)
-}
-
 /// Solves the DARE of the Cayley transform by doubling after eliminating
 /// the cross term (`A = Ad - Bd Rd^-1 Sd'`, `G = Bd Rd^-1 Bd'`,
 /// `H = Qd - Sd Rd^-1 Sd'`), when `Rd` is safely positive definite; `None`
@@ -268,7 +174,7 @@ fn doubling_without_cross_term(
     qd: &DMatrix<f64>,
     rd: &DMatrix<f64>,
     sd: &DMatrix<f64>,
-) -> Option<DMatrix<f64>> {
+) -> Option<(DMatrix<f64>, usize)> {
     let chol = Cholesky::new(rd.clone())?;
     let m = rd.nrows();
     let pivots = chol.l_dirty().diagonal();
@@ -282,7 +188,7 @@ fn doubling_without_cross_term(
     let defaults = Dare::default();
     doubling(&a, &g, &h, defaults.tolerance(), defaults.max_iterations())
         .ok()
-        .map(|d| d.x)
+        .map(|d| (d.x, d.iterations))
 }
 
 /// The checked data of one CARE, with `G = B R^-1 B'`.
@@ -344,7 +250,7 @@ impl<'a> Data<'a> {
     }
 
     /// One attempt with the Cayley parameter `gamma`.
-    fn solve(&self, gamma: f64) -> Result<CareSolution> {
+    fn solve(&self, gamma: f64) -> Result<RiccatiSolution> {
         let n = self.a.nrows();
         let (a, b) = (self.a, self.b);
         let shifted = DMatrix::<f64>::identity(n, n) * gamma - a;
@@ -362,17 +268,17 @@ impl<'a> Data<'a> {
         let qd = sym(&(e.transpose() * &qe * (2.0 * gamma)));
         let sd = e.transpose() * &qeb * root;
         let rd = sym(&(self.r + eb.transpose() * &qeb));
-        let x = match doubling_without_cross_term(&ad, &bd, &qd, &rd, &sd) {
-            Some(x) => x,
+        let (x, iterations) = match doubling_without_cross_term(&ad, &bd, &qd, &rd, &sd) {
+            Some(found) => found,
             // R_d not safely definite (an indefinite Q), or a breakdown: the
             // DARE solver shifts the equation and checks its closed loop
-            None => Dare::default()
-                .solve_cross(&ad, &bd, &qd, &rd, &sd)?
-                .x()
-                .clone(),
+            None => {
+                let sol = Dare::default().solve_cross(&ad, &bd, &qd, &rd, &sd)?;
+                (sol.x, sol.iterations)
+            }
         };
         let (x, refinements) = self.refine(sym(&x))?;
-        self.finish(x, refinements)
+        self.finish(x, iterations, refinements)
     }
 
     /// `F(X) = A'X + XA - XGX + Q` and its relative size.
@@ -411,7 +317,12 @@ impl<'a> Data<'a> {
     }
 
     /// Gain, poles and residual; fails unless the closed loop is stable.
-    fn finish(&self, x: DMatrix<f64>, refinements: usize) -> Result<CareSolution> {
+    fn finish(
+        &self,
+        x: DMatrix<f64>,
+        iterations: usize,
+        refinements: usize,
+    ) -> Result<RiccatiSolution> {
         let gain = self.chol_r.solve(&(self.b.transpose() * &x));
         let closed = self.a - self.b * &gain;
         let poles = eigenvalues(&closed, Order::AscendingReal)?;
@@ -425,11 +336,12 @@ impl<'a> Data<'a> {
             });
         }
         let residual = self.residual(&x).1;
-        Ok(CareSolution {
+        Ok(RiccatiSolution {
             x,
             gain,
             poles,
             residual,
+            iterations,
             refinements,
         })
     }

@@ -22,6 +22,8 @@
 
 use nalgebra::{Cholesky, Complex, DMatrix};
 
+use super::solution::RiccatiSolution;
+
 use super::care::care;
 use super::controllability::staircase;
 use super::fmt_complex;
@@ -30,7 +32,8 @@ use crate::linalg::sym;
 use crate::{Error, Result, check};
 
 /// A stationary Kalman filter: the estimator gain, the error covariance and
-/// the estimator poles (see [`dlqe`] and [`lqe`]).
+/// the estimator poles, kept with the [`RiccatiSolution`] of the dual
+/// regulator problem (its gain is `L'`, hence a type of its own) (see [`dlqe`] and [`lqe`]).
 ///
 /// Discrete ([`dlqe`]): `P` is the *a priori* (one-step prediction) error
 /// covariance `E[(x[k] - x^[k|k-1]) (x[k] - x^[k|k-1])']`, the gain
@@ -63,16 +66,15 @@ use crate::{Error, Result, check};
 /// let p = (1.0 + 5f64.sqrt()) / 2.0;
 /// assert!((kf.covariance()[(0, 0)] - p).abs() < 1e-14);
 /// assert!((kf.gain()[(0, 0)] - p / (p + 1.0)).abs() < 1e-14);
-/// assert!((kf.poles()[0].re - 1.0 / (p + 1.0)).abs() < 1e-14);
+/// assert!((kf.closed_loop_poles()[0].re - 1.0 / (p + 1.0)).abs() < 1e-14);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct KalmanSolution {
     gain: DMatrix<f64>,
     filter_gain: Option<DMatrix<f64>>,
-    covariance: DMatrix<f64>,
-    poles: Vec<Complex<f64>>,
-    residual: f64,
+    /// The solution of the dual regulator problem: `X = P`, gain `L'`.
+    dual: RiccatiSolution,
 }
 
 impl KalmanSolution {
@@ -131,7 +133,7 @@ impl KalmanSolution {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn covariance(&self) -> &DMatrix<f64> {
-        &self.covariance
+        self.dual.x()
     }
 
     /// The estimator poles, the eigenvalues of `A - L C`: inside the unit
@@ -145,16 +147,16 @@ impl KalmanSolution {
     /// // the pole -1 - p of x' = -x + w moves to -sqrt 2
     /// let m = |v: f64| DMatrix::from_element(1, 1, v);
     /// let kf = lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
-    /// assert!((kf.poles()[0].re + 2f64.sqrt()).abs() < 1e-15);
+    /// assert!((kf.closed_loop_poles()[0].re + 2f64.sqrt()).abs() < 1e-15);
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
-    pub fn poles(&self) -> &[Complex<f64>] {
-        &self.poles
+    pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
+        self.dual.closed_loop_poles()
     }
 
     /// Relative residual of the dual Riccati equation (see
-    /// [`DareSolution::residual`](super::DareSolution::residual) and
-    /// [`CareSolution::residual`](super::CareSolution::residual)).
+    /// [`RiccatiSolution::residual`]).
+
     ///
     /// # Examples
     ///
@@ -165,7 +167,19 @@ impl KalmanSolution {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn residual(&self) -> f64 {
-        self.residual
+        self.dual.residual()
+    }
+
+    /// Doubling steps of the dual Riccati solver (see
+    /// [`RiccatiSolution::iterations`]).
+    pub fn iterations(&self) -> usize {
+        self.dual.iterations()
+    }
+
+    /// Newton refinement steps of the dual Riccati solver (see
+    /// [`RiccatiSolution::refinements`]).
+    pub fn refinements(&self) -> usize {
+        self.dual.refinements()
     }
 }
 
@@ -206,7 +220,7 @@ impl KalmanSolution {
 /// let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
 /// let (qn, rn) = (DMatrix::from_element(1, 1, 1.0), DMatrix::from_element(1, 1, 0.01));
 /// let kf = dlqe(&a, &g, &c, &qn, &rn)?;
-/// assert!(kf.poles().iter().all(|z| z.norm() < 1.0));
+/// assert!(kf.closed_loop_poles().iter().all(|z| z.norm() < 1.0));
 /// // L = A M
 /// let m = kf.filter_gain().expect("discrete");
 /// assert!((kf.gain() - &a * m).amax() < 1e-14);
@@ -240,9 +254,7 @@ pub fn dlqe(
     Ok(KalmanSolution {
         gain,
         filter_gain: Some(filter_gain),
-        covariance: p,
-        poles: sol.closed_loop_poles().to_vec(),
-        residual: sol.residual(),
+        dual: RiccatiSolution { x: p, ..sol },
     })
 }
 
@@ -278,7 +290,7 @@ pub fn dlqe(
 ///              &DMatrix::from_element(1, 1, q), &DMatrix::from_element(1, 1, r))?;
 /// assert!((kf.covariance()[(0, 0)] - (q * r).sqrt()).abs() < 1e-14);
 /// assert!((kf.gain()[(0, 0)] - (q / r).sqrt()).abs() < 1e-13);
-/// assert!((kf.poles()[0].re + (q / r).sqrt()).abs() < 1e-13);
+/// assert!((kf.closed_loop_poles()[0].re + (q / r).sqrt()).abs() < 1e-13);
 /// assert!(kf.filter_gain().is_none());
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -295,9 +307,10 @@ pub fn lqe(
     Ok(KalmanSolution {
         gain: sol.gain().transpose(),
         filter_gain: None,
-        covariance: sym(sol.x()),
-        poles: sol.closed_loop_poles().to_vec(),
-        residual: sol.residual(),
+        dual: RiccatiSolution {
+            x: sym(sol.x()),
+            ..sol
+        },
     })
 }
 

@@ -1,127 +1,20 @@
-//! Discrete linear-quadratic regulator.
-//!
-//! For `x[k+1] = A x[k] + B u[k]` and the cost
-//! `J = sum_k x'Qx + 2 x'Su + u'Ru`, the optimal feedback is `u = -K x` with
-//! `K = (R + B'XB)^-1 (B'XA + S')` and `X` the stabilizing solution of the DARE
-//! (see [`Dare`]). The names follow MATLAB's and python-control's `dlqr`.
+//! The linear-quadratic regulators, discrete [`dlqr`] and continuous
+//! [`lqr`] (MATLAB's and python-control's names): the regulator problem
+//! stated by its cost, solved through the Riccati equations [`Dare`] and
+//! [`care`].
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 
-use super::riccati::{Dare, DareSolution};
+use super::care::care;
+use super::riccati::Dare;
+use super::solution::RiccatiSolution;
 use crate::Result;
 
-/// A discrete LQR design: gain, Riccati solution, closed-loop poles, residual.
-///
-/// For `x[k+1] = A x[k] + B u[k]` and the cost `J = sum_k x'Qx + 2 x'Su + u'Ru`
-/// the optimal feedback is `u = -K x` with `K = (R + B'XB)^-1 (B'XA + S')`,
-/// `X` the stabilizing solution of the DARE (see [`Dare`]); the names follow
-/// MATLAB's and python-control's `dlqr`.
-///
-/// # Examples
-///
-/// ```
-/// use lumped_model::control::dlqr;
-/// use nalgebra::DMatrix;
-///
-/// // double integrator sampled at 0.1 s
-/// let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.0, 1.0]);
-/// let b = DMatrix::from_row_slice(2, 1, &[0.005, 0.1]);
-/// let lqr = dlqr(&a, &b, &DMatrix::identity(2, 2), &DMatrix::from_element(1, 1, 0.1))?;
-/// assert_eq!(lqr.gain().shape(), (1, 2));
-/// assert!(lqr.closed_loop_poles().iter().all(|p| p.norm() < 1.0));
-/// # Ok::<(), lumped_model::Error>(())
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct Lqr {
-    solution: DareSolution,
-}
-
-impl Lqr {
-    /// The gain `K` (`m x n`) of the feedback `u = -K x`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqr; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let lqr = dlqr(&one, &one, &one, &one)?;
-    /// // k = x / (1 + x) with x the golden ratio
-    /// let x = (1.0 + 5f64.sqrt()) / 2.0;
-    /// assert!((lqr.gain()[(0, 0)] - x / (1.0 + x)).abs() < 1e-14);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn gain(&self) -> &DMatrix<f64> {
-        self.solution.gain()
-    }
-
-    /// The stabilizing solution `X` of the Riccati equation.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqr; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let x = dlqr(&one, &one, &one, &one)?.riccati()[(0, 0)];
-    /// assert!((x - (1.0 + 5f64.sqrt()) / 2.0).abs() < 1e-14);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn riccati(&self) -> &DMatrix<f64> {
-        self.solution.x()
-    }
-
-    /// Eigenvalues of `A - B K`, by decreasing modulus.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqr; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let p = dlqr(&one, &one, &one, &one)?.closed_loop_poles().to_vec();
-    /// // 1 - k = 1 / (1 + x) = (3 - sqrt 5) / 2
-    /// assert!((p[0].re - (3.0 - 5f64.sqrt()) / 2.0).abs() < 1e-14);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn closed_loop_poles(&self) -> Vec<Complex<f64>> {
-        self.solution.closed_loop_poles().to_vec()
-    }
-
-    /// Relative residual of the Riccati equation (see [`DareSolution::residual`]).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqr; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// assert!(dlqr(&one, &one, &one, &one)?.residual() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn residual(&self) -> f64 {
-        self.solution.residual()
-    }
-
-    /// The full Riccati solution record (iterations, refinements).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqr; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// assert!(dlqr(&one, &one, &one, &one)?.dare().iterations() >= 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn dare(&self) -> &DareSolution {
-        &self.solution
-    }
-}
-
-impl From<DareSolution> for Lqr {
-    /// An LQR design from a Riccati solution computed with custom [`Dare`] settings.
-    fn from(solution: DareSolution) -> Self {
-        Self { solution }
-    }
-}
-
-/// Discrete LQR gain for the cost `sum x'Qx + u'Ru`.
+/// The discrete linear-quadratic regulator: for `x[k+1] = A x[k] + B u[k]`
+/// and the cost `J = sum_k x'Qx + u'Ru`, the feedback `u = -K x` with
+/// `K = (R + B'XB)^-1 B'XA` and `X` the stabilizing solution of the
+/// [DARE](Dare) (the same result as [`dare`](super::dare), stated as the
+/// regulator problem).
 ///
 /// # Errors
 ///
@@ -140,11 +33,18 @@ impl From<DareSolution> for Lqr {
 /// assert!(lqr.closed_loop_poles()[0].norm() < 1.0);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<Lqr> {
-    Ok(Dare::default().solve(a, b, q, r)?.into())
+pub fn dlqr(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<RiccatiSolution> {
+    Dare::default().solve(a, b, q, r)
 }
 
-/// Discrete LQR gain for the cost `sum x'Qx + 2x'Su + u'Ru` (MATLAB's `N`).
+/// The discrete linear-quadratic regulator for the cost
+/// `J = sum_k x'Qx + 2x'Su + u'Ru` (`S` is MATLAB's `N`):
+/// `K = (R + B'XB)^-1 (B'XA + S')`, as [`dare_cross`](super::dare_cross).
 ///
 /// # Errors
 ///
@@ -158,7 +58,7 @@ pub fn dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f6
 ///
 /// let m = |v: f64| DMatrix::from_element(1, 1, v);
 /// let lqr = dlqr_cross(&m(1.0), &m(1.0), &m(1.0), &m(1.0), &m(0.5))?;
-/// let x = lqr.riccati()[(0, 0)];
+/// let x = lqr.x()[(0, 0)];
 /// assert!((lqr.gain()[(0, 0)] - (x + 0.5) / (1.0 + x)).abs() < 1e-14);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -168,6 +68,44 @@ pub fn dlqr_cross(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     s: &DMatrix<f64>,
-) -> Result<Lqr> {
-    Ok(Dare::default().solve_cross(a, b, q, r, s)?.into())
+) -> Result<RiccatiSolution> {
+    Dare::default().solve_cross(a, b, q, r, s)
+}
+
+/// The continuous linear-quadratic regulator: for `x' = A x + B u` and the
+/// cost `J = integral x'Qx + u'Ru dt`, the feedback `u = -K x` with
+/// `K = R^-1 B'X` and `X` the stabilizing solution of the CARE (MATLAB's
+/// and python-control's `lqr`). The result carries the gain, `X`, the
+/// closed-loop poles and the residual: the same result as [`care`], stated as
+/// the regulator problem.
+///
+/// # Errors
+///
+/// As [`care`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::control::lqr;
+/// use nalgebra::DMatrix;
+///
+/// // m x'' = u with cost x^2 + r u^2: K = [1/sqrt r, sqrt(2 m / sqrt r)]
+/// let (m, r) = (2.0_f64, 0.01_f64);
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+/// let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0 / m]);
+/// let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
+/// let design = lqr(&a, &b, &q, &DMatrix::from_element(1, 1, r))?;
+/// let k = design.gain();
+/// assert!((k[(0, 0)] - 1.0 / r.sqrt()).abs() < 1e-11);
+/// assert!((k[(0, 1)] - (2.0 * m / r.sqrt()).sqrt()).abs() < 1e-11);
+/// assert!(design.closed_loop_poles().iter().all(|p| p.re < 0.0));
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+pub fn lqr(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<RiccatiSolution> {
+    care(a, b, q, r)
 }

@@ -82,7 +82,7 @@ use crate::{Error, Result, StateSpace, check};
 /// // closed by names: the poles are those of the regulator and of the estimator
 /// let closed = connect(&[&plant, &controller], &[], &["position"])?;
 /// let mut want: Vec<_> = k.closed_loop_poles();
-/// want.extend_from_slice(kf.poles());
+/// want.extend_from_slice(kf.closed_loop_poles());
 /// let got = closed.poles()?;
 /// for p in &want {
 ///     assert!(got.iter().any(|g| (g - p).norm() < 1e-10));

@@ -1,14 +1,5 @@
-//! The discrete algebraic Riccati equation (DARE).
-//!
-//! ```text
-//! X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q
-//! ```
-//!
-//! `A` is `n x n`, `B` `n x m`, `Q` `n x n` symmetric, `R` `m x m` symmetric,
-//! `S` `n x m`. The *stabilizing* solution `X` (symmetric) makes the closed loop
-//! `A - B K` with `K = (R + B'XB)^-1 (B'XA + S')` have every eigenvalue strictly
-//! inside the unit circle. `Q` may be indefinite and `R` singular, as long as
-//! `R + B'XB` is invertible at the solution.
+//! The discrete algebraic Riccati equation (DARE); the equation, its
+//! stabilizing solution and the references are stated once, on [`Dare`].
 //!
 //! Algorithm:
 //! 1. when `R` is not safely positive definite, the shift `X = X0 + Y`,
@@ -42,11 +33,12 @@
 //! technique for the computation of the steady state gains for the discrete
 //! optimal regulator", IEEE TAC 16, 1971.
 
-use nalgebra::{Complex, DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::controllability::staircase;
 use super::fmt_complex;
 use super::sda::doubling;
+use super::solution::RiccatiSolution;
 use super::stein::stein;
 use crate::linalg::{Order, eigenvalues, frobenius, solve, spectral_radius, sym};
 use crate::{Error, Result, check};
@@ -54,18 +46,19 @@ use crate::{Error, Result, check};
 /// Closed-loop poles closer than this to the unit circle count as on it.
 const STABILITY_MARGIN: f64 = 1e3 * f64::EPSILON;
 
-/// Settings of the DARE solver; [`Dare::default`] suits almost every problem.
+/// The discrete algebraic Riccati equation (DARE) and the settings of its
+/// solver; [`Dare::default`] suits almost every problem.
 ///
-/// The equation, with `A` `n x n`, `B` `n x m`, `Q` and `R` symmetric, `S`
-/// `n x m`, is
+/// With `A` `n x n`, `B` `n x m`, `Q` and `R` symmetric and `S` `n x m`:
 ///
 /// ```text
 /// X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q
 /// ```
 ///
-/// and the *stabilizing* solution makes every eigenvalue of `A - B K`,
+/// The *stabilizing* solution makes every eigenvalue of `A - B K`,
 /// `K = (R + B'XB)^-1 (B'XA + S')`, lie strictly inside the unit circle. `Q`
 /// may be indefinite and `R` singular as long as `R + B'XB` is invertible.
+/// [`dare`] and [`dare_cross`] solve it with the default settings.
 ///
 /// Method: when `R` is not safely definite the equation is shifted by
 /// `X0 = alpha I` (which leaves the stabilizing solution unchanged); the
@@ -171,37 +164,16 @@ impl Dare {
     }
 
     /// The convergence tolerance of the doubling iteration.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare;
-    /// assert!(Dare::default().tolerance() > 0.0);
-    /// ```
     pub fn tolerance(&self) -> f64 {
         self.tolerance
     }
 
     /// The largest number of doubling steps.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare;
-    /// assert_eq!(Dare::default().max_iterations(), 100);
-    /// ```
     pub fn max_iterations(&self) -> usize {
         self.max_iterations
     }
 
     /// The largest number of Newton refinement steps.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare;
-    /// assert_eq!(Dare::default().refinement_steps(), 4);
-    /// ```
     pub fn refinement_steps(&self) -> usize {
         self.refinement_steps
     }
@@ -230,7 +202,7 @@ impl Dare {
         b: &DMatrix<f64>,
         q: &DMatrix<f64>,
         r: &DMatrix<f64>,
-    ) -> Result<DareSolution> {
+    ) -> Result<RiccatiSolution> {
         let s = DMatrix::zeros(a.nrows(), b.ncols());
         self.solve_cross(a, b, q, r, &s)
     }
@@ -279,7 +251,7 @@ impl Dare {
         q: &DMatrix<f64>,
         r: &DMatrix<f64>,
         s: &DMatrix<f64>,
-    ) -> Result<DareSolution> {
+    ) -> Result<RiccatiSolution> {
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(Error::InvalidArgument {
                 name: "tolerance",
@@ -311,7 +283,7 @@ impl Dare {
 
     /// Newton's method on the original equation from the stabilizing
     /// solution of the problem with `Q + eps I`; `None` when either fails.
-    fn solve_from_regularized(&self, data: &Data<'_>) -> Option<DareSolution> {
+    fn solve_from_regularized(&self, data: &Data<'_>) -> Option<RiccatiSolution> {
         let n = data.a.nrows();
         let eps = REGULARIZATION * data.scale();
         let q_reg = data.q + DMatrix::identity(n, n) * eps;
@@ -335,7 +307,7 @@ impl Dare {
     }
 
     /// Doubling on the problem shifted by `X0 = alpha I`, then refinement.
-    fn solve_shifted(&self, data: &Data<'_>, alpha: f64) -> Result<DareSolution> {
+    fn solve_shifted(&self, data: &Data<'_>, alpha: f64) -> Result<RiccatiSolution> {
         let (a, b, n) = (data.a, data.b, data.a.nrows());
         let x0 = DMatrix::identity(n, n) * alpha;
         let r_t = sym(&(data.r + b.transpose() * &x0 * b));
@@ -378,127 +350,8 @@ impl Dare {
     }
 }
 
-/// The stabilizing solution of a DARE with what was learned solving it.
-///
-/// # Examples
-///
-/// ```
-/// use lumped_model::control::Dare;
-/// use nalgebra::DMatrix;
-///
-/// let a = DMatrix::from_element(1, 1, 2.0);
-/// let one = DMatrix::from_element(1, 1, 1.0);
-/// let sol = Dare::default().solve(&a, &one, &one, &one)?;
-/// // x = 4x - 4x^2/(1+x) + 1, i.e. x^2 - 4x - 1 = 0: x = 2 + sqrt 5
-/// assert!((sol.x()[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-13);
-/// assert!(sol.closed_loop_poles()[0].norm() < 1.0);
-/// # Ok::<(), lumped_model::Error>(())
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct DareSolution {
-    x: DMatrix<f64>,
-    gain: DMatrix<f64>,
-    poles: Vec<Complex<f64>>,
-    residual: f64,
-    iterations: usize,
-    refinements: usize,
-}
-
-impl DareSolution {
-    /// The stabilizing solution `X` (symmetric, `n x n`).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
-    /// assert_eq!(sol.x().shape(), (1, 1));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn x(&self) -> &DMatrix<f64> {
-        &self.x
-    }
-
-    /// The optimal gain `K = (R + B'XB)^-1 (B'XA + S')` (`m x n`, `u = -K x`).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
-    /// let x = sol.x()[(0, 0)];
-    /// assert!((sol.gain()[(0, 0)] - x / (1.0 + x)).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn gain(&self) -> &DMatrix<f64> {
-        &self.gain
-    }
-
-    /// Eigenvalues of `A - B K`, by decreasing modulus; all inside the unit circle.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let sol = Dare::default().solve(&one, &one, &one, &one)?;
-    /// assert!(sol.closed_loop_poles()[0].norm() < 1.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
-        &self.poles
-    }
-
-    /// Relative residual `||F(X)||_F / (||A'XA||_F + ||X||_F + ||L M^-1 L'||_F + ||Q||_F)`
-    /// with `F(X)` the DARE residual, `L = A'XB + S`, `M = R + B'XB`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.residual() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn residual(&self) -> f64 {
-        self.residual
-    }
-
-    /// Doubling steps taken.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.iterations() >= 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// Newton refinement steps kept.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Dare; use nalgebra::DMatrix;
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// assert!(Dare::default().solve(&one, &one, &one, &one)?.refinements() <= 4);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    pub fn refinements(&self) -> usize {
-        self.refinements
-    }
-}
-
-/// The stabilizing solution `X` of the DARE without cross term.
-///
-/// Solves `X = A'XA - A'XB (R + B'XB)^-1 B'XA + Q` with [`Dare::default`];
-/// use [`Dare`] for the gain, the closed-loop poles and the residual.
+/// Solves the [DARE](Dare) without cross term (`S = 0`) with the default
+/// settings: the stabilizing `X`, its gain, closed-loop poles and residual.
 ///
 /// # Errors
 ///
@@ -515,9 +368,9 @@ impl DareSolution {
 /// let b = DMatrix::from_row_slice(2, 1, &[1.0, -1.0]);
 /// let q = DMatrix::from_row_slice(2, 2, &[9.0, 6.0, 6.0, 4.0]);
 /// let r = DMatrix::from_element(1, 1, 1.0);
-/// let x = dare(&a, &b, &q, &r)?;
+/// let sol = dare(&a, &b, &q, &r)?;
 /// let expected = &q * ((1.0 + 5f64.sqrt()) / 2.0);
-/// assert!((x - expected).amax() < 1e-12);
+/// assert!((sol.x() - expected).amax() < 1e-12);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
 pub fn dare(
@@ -525,12 +378,11 @@ pub fn dare(
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<DMatrix<f64>> {
-    Ok(Dare::default().solve(a, b, q, r)?.x)
+) -> Result<RiccatiSolution> {
+    Dare::default().solve(a, b, q, r)
 }
 
-/// The stabilizing solution `X` of the DARE with cross term `S`:
-/// `X = A'XA - (A'XB + S)(R + B'XB)^-1 (B'XA + S') + Q`.
+/// Solves the [DARE](Dare) with cross term `S` with the default settings.
 ///
 /// # Errors
 ///
@@ -544,7 +396,7 @@ pub fn dare(
 ///
 /// // scalar: x = a^2 x - (a x b + s)^2 / (r + b^2 x) + q
 /// let m = |v: f64| DMatrix::from_element(1, 1, v);
-/// let x = dare_cross(&m(1.0), &m(1.0), &m(1.0), &m(1.0), &m(0.5))?[(0, 0)];
+/// let x = dare_cross(&m(1.0), &m(1.0), &m(1.0), &m(1.0), &m(0.5))?.x()[(0, 0)];
 /// let res = x - (x - (x + 0.5).powi(2) / (1.0 + x) + 1.0);
 /// assert!(res.abs() < 1e-14);
 /// # Ok::<(), lumped_model::Error>(())
@@ -555,8 +407,8 @@ pub fn dare_cross(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     s: &DMatrix<f64>,
-) -> Result<DMatrix<f64>> {
-    Ok(Dare::default().solve_cross(a, b, q, r, s)?.x)
+) -> Result<RiccatiSolution> {
+    Dare::default().solve_cross(a, b, q, r, s)
 }
 
 /// Relative size of the identity added to `Q` for a stabilizing start.
@@ -709,7 +561,7 @@ impl<'a> Data<'a> {
         residual: f64,
         iterations: usize,
         refinements: usize,
-    ) -> Result<DareSolution> {
+    ) -> Result<RiccatiSolution> {
         let gain = self.gain(&x)?;
         let poles = eigenvalues(&(self.a - self.b * &gain), Order::DecreasingModulus)?;
         let radius = spectral_radius(&poles);
@@ -718,7 +570,7 @@ impl<'a> Data<'a> {
                 reason: format!("closed-loop spectral radius {radius} is not below one"),
             });
         }
-        Ok(DareSolution {
+        Ok(RiccatiSolution {
             x,
             gain,
             poles,

@@ -108,6 +108,7 @@ pub use criterion::{Criterion, Evaluation, RIDE_TOLERANCE, RideRms};
 pub use peak::{PEAK_STEP, PeakOutput};
 
 use crate::sensitivity::SpectralRule;
+use crate::state_space::names::position;
 use crate::{Error, Result, SecondOrderModel};
 use criterion::ride_values;
 
@@ -1126,15 +1127,8 @@ impl<M> Optimum<M> {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn value(&self, name: &str) -> Result<f64> {
-        self.parameters
-            .iter()
-            .position(|p| p == name)
-            .map(|j| self.values[j])
-            .ok_or_else(|| Error::UnknownName {
-                kind: "varied parameter",
-                name: name.to_owned(),
-                known: self.parameters.clone(),
-            })
+        let j = position("varied parameter", &self.parameters, name)?;
+        Ok(self.values[j])
     }
 
     /// The varied parameters' names and optimal values, in the order varied.

@@ -4,10 +4,10 @@
 //! Algorithm 3.4.1, with the row interchanges recorded as in LAPACK's
 //! `zgetrf`). Nothing is allocated after [`ComplexLu::new`].
 
-use nalgebra::Complex;
+use nalgebra::{Complex, DMatrix};
 
 /// Pivots up to this many `n eps` of their row's terms are rounding residue.
-/// At a modal frequency of `modal::undamped_model` the last pivot of
+/// At a modal frequency of `modal::undamped_of` the last pivot of
 /// `K - w^2 M` is the residual of the rounded frequency and of the
 /// cancellation: up to 15 `n eps` in the tests (2 coordinates, masses of
 /// 2 g to 20 t, stiffnesses from 3e-3 to 8e6 N/m), where the regular pivots
@@ -152,6 +152,28 @@ impl ComplexLu {
             b[i] = (b[i] - s) * self.inverse_diagonal[i];
         }
     }
+}
+
+/// Whether `A` (continuous) or `I - A` (discrete), square and finite, is
+/// singular to working precision: a pivot of its LU factors (partial
+/// pivoting, on the matrix as given: no orthogonal reduction to round an
+/// exact cancellation away) not above `1000 n eps` of its own row's terms,
+/// the test of the second-order frequency response. A pole at `s = 0`
+/// (`z = 1`) that the rounding of the eigenvalues may have moved off it.
+///
+/// A pole at `0` of a stiff `A` (a floating body on a 1e9 N/m part) comes
+/// out of the QR iteration at `-6.5e-9` or `+1.6e-8` beside poles of
+/// modulus `3e4`, either side of the axis by the sign of the rounding; the
+/// stability tests ask this one as well.
+pub(crate) fn singular_at_rest(a: &DMatrix<f64>, discrete: bool) -> bool {
+    let n = a.nrows();
+    let mut lu = ComplexLu::new(n);
+    let shift = if discrete { 1.0 } else { 0.0 };
+    lu.set_dynamic_stiffness(0.0, |i, j| {
+        let v = if i == j { a[(i, j)] - shift } else { a[(i, j)] };
+        (v, 0.0, 0.0)
+    });
+    !lu.factor()
 }
 
 #[cfg(test)]

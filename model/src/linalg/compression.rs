@@ -3,8 +3,9 @@
 use nalgebra::DMatrix;
 
 use super::power_of_two_near;
+use super::svd::svd_failure;
+use crate::Result;
 use crate::check::all_finite;
-use crate::{Error, Result};
 
 /// Orthogonal `U` (`r x r`, `r` the rows of `m`) whose first `rank` columns
 /// span the column space of `m`, so that `U' M = [M1; ~0]` with `M1` of full
@@ -118,16 +119,6 @@ fn rotate_pair(m: &mut DMatrix<f64>, i: usize, j: usize, c: f64, s: f64) {
         let (a, b) = (*x, *y);
         *x = c * a - s * b;
         *y = s * a + c * b;
-    }
-}
-
-/// The error of a singular value computation that did not converge within
-/// `iterations` (or met non-finite data, `iterations: 0`).
-pub(crate) fn svd_failure(iterations: usize) -> Error {
-    Error::NoConvergence {
-        algorithm: "singular value decomposition",
-        iterations,
-        residual: f64::NAN,
     }
 }
 

@@ -20,8 +20,10 @@ pub(crate) mod compression;
 pub(crate) mod const_solve;
 pub(crate) mod eigen;
 pub(crate) mod expm;
+pub(crate) mod hessenberg_transfer;
 pub(crate) mod inverse;
 pub(crate) mod lyapunov;
+pub(crate) mod svd;
 pub(crate) mod symmetric_eigen;
 
 use nalgebra::DMatrix;
@@ -30,9 +32,10 @@ use crate::check::all_finite;
 use crate::{Error, Result, check};
 
 pub(crate) use balance::{balance, balance_matrix};
-pub(crate) use compression::{left_compression, right_compression, svd_failure};
+pub(crate) use compression::{left_compression, right_compression};
 pub(crate) use eigen::{Order, eigenvalues, real_schur, spectral_radius};
 pub(crate) use inverse::invert_in_place;
+pub(crate) use svd::svd_failure;
 
 /// Induced 1-norm: largest absolute column sum.
 pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {

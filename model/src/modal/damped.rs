@@ -1,11 +1,10 @@
 //! Damped modes: eigenvalues of a state matrix with natural frequency and
 //! damping ratio, reported like MATLAB's `damp`.
 
-use std::f64::consts::PI;
-
 use nalgebra::{Complex, DMatrix};
 
 use crate::linalg::{self, Order};
+use crate::units::hz_of_omega;
 use crate::{Result, StateSpace, check};
 
 /// One mode of a linear system: an eigenvalue and the continuous-time
@@ -85,7 +84,7 @@ impl DampedMode {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn natural_frequency_hz(&self) -> f64 {
-        self.natural_frequency() / (2.0 * PI)
+        hz_of_omega(self.natural_frequency())
     }
 
     /// Damping ratio `zeta = -cos(arg s)`: 1 for a stable real pole, -1 for an
@@ -299,12 +298,12 @@ pub fn damped_discrete(a: &DMatrix<f64>, ts: f64) -> Result<Vec<DampedMode>> {
 ///     DMatrix::zeros(1, 1),
 ///     0.01,
 /// )?;
-/// let modes = modal::damped_system(&sys)?;
+/// let modes = modal::damped_of(&sys)?;
 /// // z = -0.5 oscillates at the Nyquist frequency pi / ts
 /// assert!((modes[0].continuous_eigenvalue().im - std::f64::consts::PI / 0.01).abs() < 1e-9);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn damped_system(sys: &StateSpace) -> Result<Vec<DampedMode>> {
+pub fn damped_of(sys: &StateSpace) -> Result<Vec<DampedMode>> {
     sys.checked()?;
     match sys.ts {
         Some(ts) => damped_discrete(&sys.a, ts),

@@ -1,7 +1,5 @@
 //! Undamped modes of `M q'' + K q = 0`.
 
-use std::f64::consts::PI;
-
 use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn};
 
 use super::stiffness::StiffnessFactor;
@@ -10,6 +8,7 @@ use crate::linalg::symmetric_eigen::{self as eigen, Backend};
 use crate::linalg::symmetrize;
 
 use crate::second_order::checked::{self, cholesky_spd};
+use crate::units::hz_of_omega;
 use crate::{Error, Result, SecondOrderModel, check};
 
 /// How far below zero a pivot of `K` may lie, relative to the largest
@@ -292,7 +291,7 @@ fn jacobi_modes(
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| sigma[a].total_cmp(&sigma[b]));
     let omega = DVector::from_fn(n, |j, _| if j < rigid { 0.0 } else { sigma[order[j]] });
-    check_frequencies(&omega)?;
+    squares_finite(&omega)?;
     Ok((omega, z.select_columns(&order)))
 }
 
@@ -335,7 +334,7 @@ fn ascending(values: &DVector<f64>) -> Vec<usize> {
 
 /// Fails with [`Error::NonFinite`] (`what: "M^-1 K"`) when some `omega^2`
 /// overflows (a tiny mass on a stiff spring).
-fn check_frequencies(omega: &DVector<f64>) -> Result<()> {
+fn squares_finite(omega: &DVector<f64>) -> Result<()> {
     match omega.iter().position(|w| !(w * w).is_finite()) {
         None => Ok(()),
         Some(j) => Err(Error::NonFinite {
@@ -473,12 +472,12 @@ fn normalize_sign(shapes: &mut DMatrix<f64>) {
 ///     DMatrix::from_row_slice(2, 2, &[1e4, -1e4, -1e4, 1e5]),
 /// )?
 /// .with_coordinate_names(["body", "wheel"])?;
-/// let modes = modal::undamped_model(&sys)?;
+/// let modes = modal::undamped_of(&sys)?;
 /// assert_eq!(modes.mode_for_name("body")?, 0);  // body bounce is the low mode
 /// assert_eq!(modes.dominant_name(1), Some("wheel"));
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn undamped_model<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedModes> {
+pub fn undamped_of<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedModes> {
     // The model checks factor M once; the modes reuse that factor.
     let checked::CheckedModel {
         m,
@@ -540,7 +539,7 @@ impl UndampedModes {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn frequencies_hz(&self) -> DVector<f64> {
-        &self.omega / (2.0 * PI)
+        self.omega.map(hz_of_omega)
     }
 
     /// Mass-normalized mode shapes, one column per mode (`phi' M phi = I`);
@@ -650,7 +649,7 @@ impl UndampedModes {
     /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
     /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
     ///     .with_coordinate_names(["y"])?;
-    /// let modes = modal::undamped_model(&sys)?;
+    /// let modes = modal::undamped_of(&sys)?;
     /// assert_eq!(modes.mode_for_name("y")?, 0);
     /// assert!(modes.mode_for_name("theta").is_err());
     /// # Ok::<(), lumped_model::Error>(())
@@ -673,7 +672,7 @@ impl UndampedModes {
     /// ```
     /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
     /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
-    /// let modes = modal::undamped_model(&sys)?;
+    /// let modes = modal::undamped_of(&sys)?;
     /// assert_eq!(modes.coordinate_names(), Some(&["q0".to_owned()][..]));
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
@@ -728,7 +727,7 @@ impl UndampedModes {
 /// let k = DMatrix::from_row_slice(2, 2, &[1.0, -1.0, -1.0, 1.0]);
 /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), k)?
 ///     .with_coordinate_names(["body", "wheel"])?;
-/// let table = modal::undamped_model(&sys)?.to_string();
+/// let table = modal::undamped_of(&sys)?.to_string();
 /// let lines: Vec<&str> = table.lines().collect();
 /// assert!(lines[0].starts_with("mode"));
 /// assert!(lines[1].contains("rigid"));

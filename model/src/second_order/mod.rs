@@ -32,7 +32,6 @@ pub(crate) use system::check_end_stops;
 
 use nalgebra::DMatrix;
 
-use crate::modal::{self, UndampedModes};
 use crate::{FrequencyResponse, Result, StateSpace};
 
 /// Output equation of a second-order model:
@@ -145,7 +144,7 @@ impl OutputMap {
 /// let ss = body.proper()?;
 /// // a unit road step lifts the body by one unit in steady state
 /// assert!((ss.dc_gain()?[(0, 0)] - 1.0).abs() < 1e-12);
-/// let modes = body.undamped_modes()?;
+/// let modes = lumped_model::modal::undamped_of(&body)?;
 /// assert!((modes.angular_frequencies()[0] - (2.0e4_f64 / 400.0).sqrt()).abs() < 1e-12);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
@@ -315,35 +314,6 @@ pub trait SecondOrderModel {
         w.chain(self.force_input_names())
             .map(str::to_owned)
             .collect()
-    }
-
-    /// Undamped modes of `M q'' + K q = 0`, with the coordinate names of the
-    /// model attached; see [`modal::undamped`].
-    ///
-    /// # Errors
-    ///
-    /// As [`SecondOrderModel::physical`] for the model checks, and as
-    /// [`modal::undamped`].
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::{SecondOrderModel, SecondOrderSystem};
-    /// use nalgebra::DMatrix;
-    ///
-    /// let sys = SecondOrderSystem::new(
-    ///     DMatrix::from_element(1, 1, 1.0),
-    ///     DMatrix::zeros(1, 1),
-    ///     DMatrix::from_element(1, 1, 4.0 * std::f64::consts::PI.powi(2)),
-    /// )?
-    /// .with_coordinate_names(["bounce"])?;
-    /// let modes = sys.undamped_modes()?;
-    /// assert!((modes.frequencies_hz()[0] - 1.0).abs() < 1e-12);
-    /// assert_eq!(modes.mode_for_name("bounce")?, 0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
-    fn undamped_modes(&self) -> Result<UndampedModes> {
-        modal::undamped_model(self)
     }
 
     /// Frequency response of every declared output to every input, straight

@@ -24,9 +24,9 @@ use nalgebra::{Complex, DMatrix};
 
 use super::checked::CheckedModel;
 use crate::linalg::complex_lu::ComplexLu;
-use crate::state_space::frequency_response::{FrequencyResponse, check_frequencies, responses_at};
+use crate::state_space::frequency_response::{FrequencyResponse, responses_at};
 use crate::state_space::names::position;
-use crate::{Error, Result, SecondOrderModel};
+use crate::{Error, Result, SecondOrderModel, check};
 
 /// The response of every declared output to every input `[w..., u...]`.
 pub(crate) fn frequency_response<S: SecondOrderModel + ?Sized>(
@@ -34,7 +34,7 @@ pub(crate) fn frequency_response<S: SecondOrderModel + ?Sized>(
     omega: &[f64],
 ) -> Result<FrequencyResponse> {
     let checked = CheckedModel::new(model)?;
-    check_frequencies(omega)?;
+    check::frequencies(omega)?;
     // omega^2 M must stay finite (omega beyond about 1e150 rad/s would overflow)
     let mass = checked.m.amax();
     if let Some(k) = omega.iter().position(|w| !(w * w * mass).is_finite()) {

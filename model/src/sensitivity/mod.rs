@@ -3,7 +3,7 @@
 //! ([`ModelDerivative`](crate::ModelDerivative), which `lumped::model!`
 //! generates from its symbolic matrices).
 //!
-//! * [`modes`] / [`model_modes`]: natural frequencies and mode shapes
+//! * [`modes`] / [`modes_of`]: natural frequencies and mode shapes
 //!   ([`ModeSensitivity`]);
 //! * [`spectral_gradient`]: weighted mean squares of an output under random
 //!   excitation (the comfort objectives), by one adjoint solve per frequency
@@ -14,7 +14,7 @@ mod modal;
 mod quadrature;
 mod spectral;
 
-pub use modal::{ModeSensitivity, REPEATED_TOLERANCE, model_modes, modes};
+pub use modal::{ModeSensitivity, REPEATED_TOLERANCE, modes, modes_of};
 pub use quadrature::{MAX_LEVEL, SpectralRule};
 pub use spectral::{
     SpectralGradient, SpectralNode, SpectralOutput, spectral_gradient, spectral_gradients,

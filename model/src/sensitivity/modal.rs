@@ -124,12 +124,12 @@ pub fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>, d: &ModelDerivative) -> Result<
 ///
 /// // a model without parameters cannot be differentiated
 /// let sys = SecondOrderSystem::new(DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), DMatrix::from_element(1, 1, 1.0))?;
-/// assert!(sensitivity::model_modes(&sys, "k").is_err());
+/// assert!(sensitivity::modes_of(&sys, "k").is_err());
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn model_modes<S: SecondOrderModel + ?Sized>(model: &S, name: &str) -> Result<ModeSensitivity> {
+pub fn modes_of<S: SecondOrderModel + ?Sized>(model: &S, name: &str) -> Result<ModeSensitivity> {
     let d = model.derivative(name)?;
-    let modes = model.undamped_modes()?;
+    let modes = modal::undamped_of(model)?;
     from_modes(&modes, &d)
 }
 

@@ -2,13 +2,13 @@
 //! road: the nodes of [`spectral_gradients`](super::spectral_gradients)
 //! checked against the adaptive [`ride_rms`].
 
-use std::f64::consts::PI;
-
 use nalgebra::{Complex, DVector};
 
 use super::{SpectralNode, SpectralOutput, spectral_gradients};
 use crate::comfort::{Weighting, ride_rms};
 use crate::road::RoadInput;
+use crate::state_space::names::position;
+use crate::units::{hz_of_omega, omega_of_hz};
 use crate::{Error, Result, SecondOrderModel};
 
 /// Eight-point Gauss-Legendre on [-1, 1]: positive nodes and their weights.
@@ -193,13 +193,7 @@ impl SpectralRule {
         let n_inputs = names.len() + model.force_input_names().len();
         let mut wheels = Vec::with_capacity(road.wheels().len());
         for wheel in road.wheels() {
-            let Some(i) = names.iter().position(|n| *n == wheel.input) else {
-                return Err(Error::UnknownName {
-                    kind: "input",
-                    name: wheel.input.clone(),
-                    known: names.iter().map(|s| (*s).to_owned()).collect(),
-                });
-            };
+            let i = position("input", &names, &wheel.input)?;
             wheels.push((i, road.delay(wheel)));
         }
         let scale = 0.5f64.powi(level as i32);
@@ -227,7 +221,7 @@ impl SpectralRule {
             let (mid, half) = ((a + b) / 2.0, (b - a) / 2.0);
             for (x, w) in GL_X.iter().zip(&GL_W) {
                 for f in [mid - half * x, mid + half * x] {
-                    let omega = 2.0 * PI * f;
+                    let omega = omega_of_hz(f);
                     let mut inputs = DVector::from_element(n_inputs, Complex::new(0.0, 0.0));
                     for &(i, delay) in &wheels {
                         inputs[i] += Complex::from_polar(1.0, -omega * delay);
@@ -316,7 +310,7 @@ impl SpectralRule {
         let names = model.displacement_input_names();
         let n_inputs = names.len() + model.force_input_names().len();
         let tail = |f: f64| -> Result<f64> {
-            let omega = 2.0 * PI * f;
+            let omega = omega_of_hz(f);
             let mut inputs = DVector::from_element(n_inputs, Complex::new(0.0, 0.0));
             for wheel in road.wheels() {
                 if let Some(i) = names.iter().position(|n| *n == wheel.input) {
@@ -511,7 +505,7 @@ impl SpectralRule {
         weighting.map(|w| {
             self.nodes
                 .iter()
-                .map(|n| w.response(n.omega / (2.0 * PI)).norm_sqr())
+                .map(|n| w.response(hz_of_omega(n.omega)).norm_sqr())
                 .collect()
         })
     }

@@ -35,6 +35,7 @@ use super::response;
 use crate::linalg::eigen;
 use crate::linalg::expm::expm;
 use crate::second_order::checked::CheckedModel;
+use crate::state_space::names::position;
 use crate::{EndStop, Error, Result, SecondOrderModel, StateSpace, check};
 
 /// Most switching events (contacts, releases and the silent passage of a
@@ -256,14 +257,8 @@ impl PiecewiseResponse {
     /// ```
     pub fn output(&self, name: &str) -> Result<&[f64]> {
         let n = self.len();
-        match self.output_names.iter().position(|o| o == name) {
-            Some(i) => Ok(&self.outputs[i * n..(i + 1) * n]),
-            None => Err(Error::UnknownName {
-                kind: "output",
-                name: name.to_owned(),
-                known: self.output_names.clone(),
-            }),
-        }
+        let i = position("output", &self.output_names, name)?;
+        Ok(&self.outputs[i * n..(i + 1) * n])
     }
 
     /// The contact force of the stop `name` at every sample (N, zero while open).
@@ -283,14 +278,8 @@ impl PiecewiseResponse {
     /// ```
     pub fn contact_force(&self, name: &str) -> Result<&[f64]> {
         let n = self.len();
-        match self.stop_names.iter().position(|o| o == name) {
-            Some(i) => Ok(&self.forces[i * n..(i + 1) * n]),
-            None => Err(Error::UnknownName {
-                kind: "end-stop",
-                name: name.to_owned(),
-                known: self.stop_names.clone(),
-            }),
-        }
+        let i = position("end-stop", &self.stop_names, name)?;
+        Ok(&self.forces[i * n..(i + 1) * n])
     }
 
     /// Every contact and release, in time order.
@@ -325,14 +314,8 @@ impl PiecewiseResponse {
     /// ```
     pub fn input(&self, name: &str) -> Result<Vec<f64>> {
         let m = self.input_names.len();
-        match self.input_names.iter().position(|o| o == name) {
-            Some(i) => Ok(self.inputs.iter().skip(i).step_by(m).copied().collect()),
-            None => Err(Error::UnknownName {
-                kind: "input",
-                name: name.to_owned(),
-                known: self.input_names.clone(),
-            }),
-        }
+        let i = position("input", &self.input_names, name)?;
+        Ok(self.inputs.iter().skip(i).step_by(m).copied().collect())
     }
 
     /// One summary per stop, in the model's order.
@@ -661,30 +644,11 @@ pub fn piecewise_loop<S: SecondOrderModel + ?Sized>(
     }
     let measured_idx = measured
         .iter()
-        .map(|m| {
-            base.output_names
-                .iter()
-                .position(|o| o == m)
-                .ok_or_else(|| Error::UnknownName {
-                    kind: "output",
-                    name: (*m).to_owned(),
-                    known: base.output_names.clone(),
-                })
-        })
+        .map(|m| position("output", &base.output_names, m))
         .collect::<Result<Vec<usize>>>()?;
     let controls_idx = controls
         .iter()
-        .map(|c| {
-            names[n_w..]
-                .iter()
-                .position(|o| o == c)
-                .map(|j| n_w + j)
-                .ok_or_else(|| Error::UnknownName {
-                    kind: "force input",
-                    name: (*c).to_owned(),
-                    known: names[n_w..].to_vec(),
-                })
-        })
+        .map(|c| position("force input", &names[n_w..], c).map(|j| n_w + j))
         .collect::<Result<Vec<usize>>>()?;
     // direct feedthrough of the controls to the measured outputs
     let out = &base.out;

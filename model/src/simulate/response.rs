@@ -2,6 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::state_space::names::position;
 use crate::{Error, Result, check};
 
 /// A simulated response: time, input, states and outputs at every sample.
@@ -143,14 +144,8 @@ impl Response {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn output(&self, name: &str) -> Result<Vec<f64>> {
-        match self.output_names.iter().position(|n| n == name) {
-            Some(i) => Ok(self.outputs.row(i).iter().copied().collect()),
-            None => Err(Error::UnknownName {
-                kind: "output",
-                name: name.to_owned(),
-                known: self.output_names.clone(),
-            }),
-        }
+        let i = position("output", &self.output_names, name)?;
+        Ok(self.outputs.row(i).iter().copied().collect())
     }
 
     /// The names of the outputs, in row order.

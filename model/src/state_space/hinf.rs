@@ -36,7 +36,8 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::frequency_response::{HessenbergForm, Workspace, z_minus_one};
+use super::frequency_response::z_minus_one;
+use crate::linalg::hessenberg_transfer::{HessenbergForm, Workspace};
 use crate::linalg::{Order, balance, eigenvalues, solve};
 use crate::{Error, Result, StateSpace};
 
@@ -136,7 +137,7 @@ impl LevelSet {
             b,
             c,
             d,
-            form: HessenbergForm::new(sys),
+            form: sys.hessenberg_form(),
             ts: sys.ts,
             poles,
         })

@@ -35,7 +35,7 @@
 use nalgebra::Complex;
 
 use super::StateSpace;
-use super::frequency_response::{HessenbergForm, Workspace};
+use crate::linalg::hessenberg_transfer::{HessenbergForm, Workspace};
 use crate::linalg::power_of_two_near;
 use crate::{Error, Result};
 
@@ -619,7 +619,7 @@ impl Loop {
         // dividing by a power of two is exact (by 1 for a discrete loop)
         let scaled =
             StateSpace::unchecked(&sys.a / scale, &sys.b / scale, sys.c.clone(), sys.d.clone());
-        let form = HessenbergForm::new(&scaled);
+        let form = scaled.hessenberg_form();
         let work = form.workspace();
         Self {
             form,

@@ -28,7 +28,6 @@ use nalgebra::{Complex, DMatrix};
 use crate::linalg::{Order, eigenvalues, solve};
 use crate::second_order::owned_names;
 use crate::{Result, check};
-use frequency_response::HessenbergForm;
 
 /// A linear time-invariant system `(A, B, C, D)`, continuous (`ts == None`)
 /// or discrete with sampling time `ts`:
@@ -576,7 +575,7 @@ impl StateSpace {
         self.checked()?;
         // the transfer at s = 0, or at z - 1 = 0 (the discrete form is of
         // A - I); s = 0 is real, the elimination never forms an imaginary part
-        let form = HessenbergForm::new(self);
+        let form = self.hessenberg_form();
         let gain = match form.transfer(Complex::new(0.0, 0.0), &mut form.workspace()) {
             Some(g) => g.map(|z| z.re),
             // singular, or a gain that overflows: the dense solve says which

@@ -33,14 +33,18 @@ pub(crate) fn numbered(prefix: &str, len: usize) -> Vec<String> {
 }
 
 /// The position of `name` in `names`, or [`Error::UnknownName`] listing the known ones.
-pub(crate) fn position(kind: &'static str, names: &[String], name: &str) -> Result<usize> {
+pub(crate) fn position<S: AsRef<str>>(
+    kind: &'static str,
+    names: &[S],
+    name: &str,
+) -> Result<usize> {
     names
         .iter()
-        .position(|n| n == name)
+        .position(|n| n.as_ref() == name)
         .ok_or_else(|| Error::UnknownName {
             kind,
             name: name.to_owned(),
-            known: names.to_vec(),
+            known: names.iter().map(|n| n.as_ref().to_owned()).collect(),
         })
 }
 

@@ -17,6 +17,7 @@ use nalgebra::{Complex, DMatrix};
 
 use super::controllability::{Staircase, staircase};
 use super::fmt_complex;
+use crate::linalg::svd::{column_rank, condition_number, leading_right_singular_vectors};
 use crate::linalg::{Order, eigenvalues, svd_failure};
 use crate::{Error, Result, check};
 
@@ -689,39 +690,4 @@ fn match_poles(achieved: &[C64], requested: &[C64]) -> Vec<C64> {
         out[j] = achieved[i];
     }
     out
-}
-
-/// The numerical rank of `b` (singular values above `max(n, m) eps sigma_max`,
-/// numpy's `matrix_rank`).
-fn column_rank(b: &DMatrix<f64>) -> Result<usize> {
-    let iterations = 100 * b.nrows().max(b.ncols()) + 1000;
-    let sv = b
-        .clone()
-        .try_svd_unordered(false, false, f64::EPSILON, iterations)
-        .ok_or_else(|| svd_failure(iterations))?
-        .singular_values;
-    let tol = sv.max() * b.nrows().max(b.ncols()) as f64 * f64::EPSILON;
-    Ok(sv.iter().filter(|&&s| s > tol).count())
-}
-
-/// The first `r` right singular vectors of `b` (`m x r`), which span its row space.
-fn leading_right_singular_vectors(b: &DMatrix<f64>, r: usize) -> Result<DMatrix<f64>> {
-    let iterations = 100 * b.nrows().max(b.ncols()) + 1000;
-    let v_t = b
-        .clone()
-        .try_svd(false, true, f64::EPSILON, iterations)
-        .and_then(|svd| svd.v_t)
-        .ok_or_else(|| svd_failure(iterations))?;
-    Ok(v_t.rows(0, r).transpose())
-}
-
-/// The 2-norm condition number of a complex matrix.
-fn condition_number(x: &DMatrix<C64>) -> Result<f64> {
-    let iterations = 100 * x.nrows() + 1000;
-    let sv = x
-        .clone()
-        .try_svd_unordered(false, false, f64::EPSILON, iterations)
-        .ok_or_else(|| svd_failure(iterations))?
-        .singular_values;
-    Ok(sv.max() / sv.min())
 }

@@ -91,7 +91,7 @@ pub(crate) fn require_regular_at_rest(a: &DMatrix<f64>, kind: Kind) -> Result<()
         Kind::Continuous => (false, Complex::new(0.0, 0.0)),
         Kind::Discrete => (true, Complex::new(1.0, 0.0)),
     };
-    if crate::state_space::frequency_response::singular_at_rest(a, discrete) {
+    if crate::linalg::complex_lu::singular_at_rest(a, discrete) {
         return Err(Error::Unstable {
             pole,
             region: match kind {
