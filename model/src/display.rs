@@ -44,6 +44,15 @@ pub(crate) fn names(names: &[String]) -> String {
     }
 }
 
+/// `"1 state"`, `"3 states"`: a count with its noun, `one` or `many`.
+pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
+    if n == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{n} {many}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::sig4;

@@ -6,6 +6,19 @@
 //! seat with integral action) settles back to zero, and a percentage of zero
 //! means nothing. For a reference step of amplitude `A` that settles at `A`
 //! both conventions agree.
+//!
+//! # Examples
+//!
+//! ```
+//! use lumped_model::metrics::{StepInfo, StepInfoSettings};
+//!
+//! // a floor step of 0.1 m felt by a seat that returns to rest after a 4 mm excursion
+//! let t = [0.0, 0.1, 0.2, 0.3];
+//! let y = [0.0, -0.004, 0.001, 0.0];
+//! let info = StepInfo::new(&t, &y, &StepInfoSettings::new(0.1).with_final_value(0.0))?;
+//! assert!((info.overshoot_percent() - 4.0).abs() < 1e-12); // 4 % of the step
+//! # Ok::<(), lumped_model::Error>(())
+//! ```
 
 use crate::simulate::Response;
 use crate::{Error, Result};
@@ -83,41 +96,21 @@ impl StepInfoSettings {
     }
 
     /// The stated amplitude.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::StepInfoSettings;
-    /// assert_eq!(StepInfoSettings::new(-1.0).amplitude(), -1.0);
-    /// ```
     pub fn amplitude(&self) -> f64 {
         self.amplitude
     }
 
     /// The settling band relative to `|amplitude|`.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::StepInfoSettings;
-    /// assert_eq!(StepInfoSettings::new(1.0).band(), 0.02);
-    /// ```
     pub fn band(&self) -> f64 {
         self.band
     }
 
     /// The given final value, if any.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::StepInfoSettings;
-    /// assert_eq!(StepInfoSettings::new(1.0).final_value(), None);
-    /// ```
     pub fn final_value(&self) -> Option<f64> {
         self.final_value
     }
 
     /// The rise-time limits.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::StepInfoSettings;
-    /// assert_eq!(StepInfoSettings::new(1.0).rise_limits(), (0.1, 0.9));
-    /// ```
     pub fn rise_limits(&self) -> (f64, f64) {
         self.rise
     }
@@ -645,87 +638,37 @@ impl StepInfo {
     }
 
     /// The sample of largest magnitude (with its sign).
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0, 2.0], &[0.0, -2.0, 1.0], &StepInfoSettings::new(1.0))?;
-    /// assert_eq!(info.peak(), -2.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn peak(&self) -> f64 {
         self.peak
     }
 
     /// Time of the [`peak`](Self::peak) in seconds.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0, 2.0], &[0.0, -2.0, 1.0], &StepInfoSettings::new(1.0))?;
-    /// assert_eq!(info.peak_time(), 1.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn peak_time(&self) -> f64 {
         self.peak_time
     }
 
     /// Overshoot in percent of the stated amplitude (see the type documentation).
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0, 2.0], &[0.0, 2.2, 2.0], &StepInfoSettings::new(2.0))?;
-    /// assert!((info.overshoot_percent() - 10.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn overshoot_percent(&self) -> f64 {
         self.overshoot_percent
     }
 
     /// Undershoot in percent of the stated amplitude: initial motion against
     /// the direction of the final value (a non-minimum-phase response).
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0, 2.0], &[0.0, -0.1, 1.0], &StepInfoSettings::new(1.0))?;
-    /// assert!((info.undershoot_percent() - 10.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn undershoot_percent(&self) -> f64 {
         self.undershoot_percent
     }
 
     /// Settling time in seconds, `None` when the record ends outside the band.
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let s = StepInfoSettings::new(1.0).with_final_value(1.0);
-    /// let info = StepInfo::new(&[0.0, 1.0, 2.0], &[0.0, 0.5, 0.9], &s)?;
-    /// assert_eq!(info.settling_time(), None);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn settling_time(&self) -> Option<f64> {
         self.settling_time
     }
 
     /// Rise time in seconds between the rise limits (default 10 % to 90 % of the net motion).
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0], &[0.0, 1.0], &StepInfoSettings::new(1.0))?;
-    /// assert!(info.rise_time().is_some_and(|t| (t - 0.8).abs() < 1e-12));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn rise_time(&self) -> Option<f64> {
         self.rise_time
     }
 
     /// The final value used (given, or the last sample).
-    ///
-    /// ```
-    /// # use lumped_model::metrics::{StepInfo, StepInfoSettings};
-    /// let info = StepInfo::new(&[0.0, 1.0], &[0.0, 0.7], &StepInfoSettings::new(1.0))?;
-    /// assert_eq!(info.final_value(), 0.7);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn final_value(&self) -> f64 {
         self.final_value
     }

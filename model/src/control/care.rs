@@ -1,15 +1,6 @@
 //! The continuous algebraic Riccati equation (CARE).
 //!
-//! ```text
-//! A'X + XA - X B R^-1 B' X + Q = 0
-//! ```
-//!
-//! `A` is `n x n`, `B` `n x m`, `Q` symmetric (it may be indefinite), `R`
-//! symmetric positive definite. The *stabilizing* solution `X` makes every
-//! eigenvalue of `A - B K`, `K = R^-1 B'X`, lie in the open left half-plane;
-//! it exists when `(A, B)` is stabilizable and the Hamiltonian
-//! `[[A, -B R^-1 B'], [-Q, -A']]` has no eigenvalue on the imaginary axis
-//! (for `Q = C'C`: no mode on the axis that `C` does not see).
+//! The equation and its stabilizing solution are stated on [`care`].
 //!
 //! Method: the Cayley transform `s -> (gamma + s) / (gamma - s)` maps the
 //! left half-plane onto the unit disc and the CARE onto a DARE with the
@@ -68,10 +59,22 @@ const REFINEMENT: &str =
     "Newton-Kleinman refinement of the CARE to relative residual 1.49e-8 (sqrt eps)";
 
 /// The stabilizing solution of the continuous algebraic Riccati equation
-/// `A'X + XA - X B R^-1 B' X + Q = 0` (SciPy's `solve_continuous_are`,
-/// MATLAB's `icare`), with gain `K = R^-1 B'X`, closed-loop poles and
-/// residual. See the `control::care` source for the method (Cayley
-/// transform to a DARE, doubling, Newton-Kleinman refinement).
+/// (SciPy's `solve_continuous_are`, MATLAB's `icare`), with gain
+/// `K = R^-1 B'X`, closed-loop poles and residual:
+///
+/// ```text
+/// A'X + XA - X B R^-1 B' X + Q = 0
+/// ```
+///
+/// `A` is `n x n`, `B` `n x m`, `Q` symmetric (it may be indefinite), `R`
+/// symmetric positive definite. The *stabilizing* solution makes every
+/// eigenvalue of `A - B K` lie in the open left half-plane; it exists when
+/// `(A, B)` is stabilizable and the Hamiltonian
+/// `[[A, -B R^-1 B'], [-Q, -A']]` has no eigenvalue on the imaginary axis
+/// (for `Q = C'C`: no mode on the axis that `C` does not see). Method: a
+/// Cayley transform to a DARE solved by doubling, then Newton-Kleinman
+/// refinement (the matrix sign function when the doubling breaks down);
+/// the tests replay the CAREX collection.
 ///
 /// # Errors
 ///

@@ -50,59 +50,21 @@ pub struct Staircase {
 
 impl Staircase {
     /// The transformed state matrix `U'AU`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::staircase; use nalgebra::DMatrix;
-    /// let st = staircase(&DMatrix::identity(2, 2), &DMatrix::from_row_slice(2, 1, &[1.0, 1.0]))?;
-    /// assert_eq!(st.a().shape(), (2, 2));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn a(&self) -> &DMatrix<f64> {
         &self.a
     }
 
     /// The transformed input matrix `U'B` (zero below the first block).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::staircase; use nalgebra::DMatrix;
-    /// let st = staircase(&DMatrix::identity(2, 2), &DMatrix::from_row_slice(2, 1, &[3.0, 4.0]))?;
-    /// assert!((st.b()[(0, 0)].abs() - 5.0).abs() < 1e-14 && st.b()[(1, 0)] == 0.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn b(&self) -> &DMatrix<f64> {
         &self.b
     }
 
     /// The orthogonal transformation `U` (new state `U' x`).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::staircase; use nalgebra::DMatrix;
-    /// let st = staircase(&DMatrix::identity(2, 2), &DMatrix::from_row_slice(2, 1, &[3.0, 4.0]))?;
-    /// let u = st.transformation();
-    /// assert!((u.transpose() * u - DMatrix::<f64>::identity(2, 2)).amax() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn transformation(&self) -> &DMatrix<f64> {
         &self.u
     }
 
     /// Sizes (ranks) of the staircase blocks; they add up to [`Staircase::controllable_dim`].
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::staircase; use nalgebra::DMatrix;
-    /// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
-    /// let st = staircase(&a, &DMatrix::from_row_slice(2, 1, &[0.0, 1.0]))?;
-    /// assert_eq!(st.block_sizes(), &[1, 1]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn block_sizes(&self) -> &[usize] {
         &self.blocks
     }

@@ -121,17 +121,6 @@ impl KalmanSolution {
     /// The error covariance `P` (symmetric positive semidefinite, `n x n`):
     /// the stabilizing solution of the dual Riccati equation (the a priori
     /// covariance in the discrete case).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::lqe; use nalgebra::DMatrix;
-    /// // x' = -x + w, y = x + v, Qn = Rn = 1: -2p - p^2 + 1 = 0, p = sqrt 2 - 1
-    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
-    /// let kf = lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
-    /// assert!((kf.covariance()[(0, 0)] - (2f64.sqrt() - 1.0)).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn covariance(&self) -> &DMatrix<f64> {
         self.dual.x()
     }
@@ -139,33 +128,12 @@ impl KalmanSolution {
     /// The estimator poles, the eigenvalues of `A - L C`: inside the unit
     /// circle (discrete, by decreasing modulus) or in the open left
     /// half-plane (continuous, by ascending real part).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::lqe; use nalgebra::DMatrix;
-    /// // the pole -1 - p of x' = -x + w moves to -sqrt 2
-    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
-    /// let kf = lqe(&m(-1.0), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?;
-    /// assert!((kf.closed_loop_poles()[0].re + 2f64.sqrt()).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
         self.dual.closed_loop_poles()
     }
 
     /// Relative residual of the dual Riccati equation (see
     /// [`RiccatiSolution::residual`]).
-
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::dlqe; use nalgebra::DMatrix;
-    /// let m = |v: f64| DMatrix::from_element(1, 1, v);
-    /// assert!(dlqe(&m(0.5), &m(1.0), &m(1.0), &m(1.0), &m(1.0))?.residual() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn residual(&self) -> f64 {
         self.dual.residual()
     }

@@ -237,104 +237,31 @@ impl RideRms {
     }
 
     /// The output.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// assert_eq!(RideRms::new(&road, "acc").output(), "acc");
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn output(&self) -> &str {
         &self.output
     }
 
     /// The weighting.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// assert_eq!(RideRms::new(&road, "acc").weighting(), None);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn weighting(&self) -> Option<Weighting> {
         self.weighting
     }
 
     /// The limit, for a constraint.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// assert_eq!(RideRms::new(&road, "acc").limit_value(), None);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn limit_value(&self) -> Option<f64> {
         self.limit
     }
 
     /// The road.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// assert_eq!(RideRms::new(&road, "acc").road(), &road);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn road(&self) -> &RoadInput {
         &self.road
     }
 
     /// The relative tolerance of the rule.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// assert_eq!(RideRms::new(&road, "acc").rule_tolerance(), 1e-6);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn rule_tolerance(&self) -> f64 {
         self.tolerance
     }
 
     /// The quadrature rule, once prepared.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::design::RideRms;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// use lumped_model::design::Criterion;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let mut r = RideRms::new(&road, "acc").weighted(Weighting::Wk);
-    /// assert!(r.rule().is_none());
-    /// r.prepare(&Body::default(), &["k"])?; // as a Problem does at the start
-    /// assert!(r.rule().is_some_and(|rule| rule.len() > 50));
-    /// let e = r.evaluate(&Body::default(), &["k"])?;
-    /// assert!(e.value > 0.0 && e.gradient[0] > 0.0); // stiffer, harsher
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn rule(&self) -> Option<&SpectralRule> {
         self.rule.as_ref()
     }

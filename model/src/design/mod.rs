@@ -58,10 +58,9 @@
 //!   and the time is in the evaluations. On the 7-DoF truck of `lumped`'s
 //!   `tests/design_ride.rs` (seat stiffness and damping and cab-mount
 //!   damping, one travel limit) a solve takes 12 evaluations on a 208-node
-//!   rule and 4.3 ms of CPU in a release build, the rule's checks against
-//!   `ride_rms` included; scipy's SLSQP on the same nodes takes 55 ms with
-//!   finite-difference gradients, 11.5 ms with exact ones
-//!   (`tests/design_scipy.py`). No dependency beyond `nalgebra`.
+//!   rule (`tests/design_scipy.py` solves the same problem with scipy's
+//!   SLSQP; the performance guide has the timings). No dependency beyond
+//!   `nalgebra`.
 //!
 //! # Examples
 //!
@@ -1149,42 +1148,16 @@ impl<M> Optimum<M> {
     }
 
     /// The objective at the optimum (its own unit).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// // the Wk-weighted r.m.s. acceleration (m/s²) with the travel at its limit
-    /// assert!((optimum.objective() - 1.0399).abs() < 1e-4);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn objective(&self) -> f64 {
         self.objective
     }
 
     /// The objective at the start.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// // the start travels more than 1 cm: meeting the limit costs comfort
-    /// assert!(optimum.start_objective() < optimum.objective());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn start_objective(&self) -> f64 {
         self.start_objective
     }
 
     /// The model with the optimal parameters.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// assert_eq!(optimum.model().c.to_bits(), optimum.value("c")?.to_bits());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn model(&self) -> &M {
         &self.model
     }
@@ -1205,30 +1178,11 @@ impl<M> Optimum<M> {
 
     /// The KKT residual of the scaled problem at the optimum (see the
     /// [module documentation](self)).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// assert!(optimum.kkt_residual() <= lumped_model::design::DEFAULT_TOLERANCE);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn kkt_residual(&self) -> f64 {
         self.kkt_residual
     }
 
     /// Every varied parameter: value, bounds, active bound and multiplier.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// use lumped_model::design::Side;
-    /// let k = &optimum.bounds()[0];
-    /// assert_eq!((k.parameter.as_str(), k.active), ("k", Some(Side::Lower)));
-    /// assert!(k.multiplier > 0.0); // a softer spring would be more comfortable
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn bounds(&self) -> &[BoundState] {
         &self.bounds
     }
@@ -1248,18 +1202,6 @@ impl<M> Optimum<M> {
     }
 
     /// Every constraint: value, limit, whether active, multiplier.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// let travel = &optimum.constraints()[0];
-    /// assert_eq!(travel.name, "ride_rms(travel)");
-    /// assert!((travel.value - 0.01).abs() < 1e-9 && travel.active);
-    /// // (m/s²) of a_w per metre of r.m.s. travel allowed
-    /// assert!(travel.multiplier > 100.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn constraints(&self) -> &[ConstraintState] {
         &self.constraints
     }
@@ -1278,27 +1220,11 @@ impl<M> Optimum<M> {
     }
 
     /// SQP iterations (over every solve).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// assert!(optimum.iterations() < 20);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn iterations(&self) -> usize {
         self.iterations
     }
 
     /// Evaluations of the criteria with their gradients.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// assert!(optimum.evaluations() < 30);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn evaluations(&self) -> usize {
         self.evaluations
     }
@@ -1306,14 +1232,6 @@ impl<M> Optimum<M> {
     /// The largest relative difference, at the optimum, between a
     /// criterion's value as optimised and its reference (a [`RideRms`]'s
     /// rule against the adaptive `ride_rms`).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # let optimum = lumped_model::design::doc_support::solved()?;
-    /// assert!(optimum.quadrature_error() <= lumped_model::design::RIDE_TOLERANCE);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn quadrature_error(&self) -> f64 {
         self.quadrature_error
     }

@@ -111,23 +111,11 @@ impl PeakOutput {
     }
 
     /// The output whose peak is taken.
-    ///
-    /// ```
-    /// use lumped_model::design::PeakOutput;
-    /// use nalgebra::DMatrix;
-    /// assert_eq!(PeakOutput::new("x", 0.1, DMatrix::zeros(1, 2)).output(), "x");
-    /// ```
     pub fn output(&self) -> &str {
         &self.output
     }
 
     /// The step of the central differences in `ln p`.
-    ///
-    /// ```
-    /// use lumped_model::design::{PEAK_STEP, PeakOutput};
-    /// use nalgebra::DMatrix;
-    /// assert_eq!(PeakOutput::new("x", 0.1, DMatrix::zeros(1, 2)).difference_step(), PEAK_STEP);
-    /// ```
     pub fn difference_step(&self) -> f64 {
         self.step
     }

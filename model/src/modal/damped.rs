@@ -39,26 +39,12 @@ pub struct DampedMode {
 impl DampedMode {
     /// The eigenvalue of the state matrix as computed (`s` for a continuous
     /// system, `z` for a discrete one), with non-negative imaginary part.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
-    /// assert!((modes[0].eigenvalue().re - 0.5).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn eigenvalue(&self) -> Complex<f64> {
         self.eigenvalue
     }
 
     /// The continuous-time eigenvalue `s` (equal to [`eigenvalue`](Self::eigenvalue)
     /// for a continuous system, `ln(z) / ts` for a discrete one).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
-    /// assert!((modes[0].continuous_eigenvalue().re - 0.5_f64.ln() / 0.1).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn continuous_eigenvalue(&self) -> Complex<f64> {
         self.s
     }

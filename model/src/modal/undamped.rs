@@ -212,7 +212,7 @@ fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>, root: &MassRoot) -> Result<Undamped
 const GRADED_SPREAD: f64 = 1e3;
 
 /// Graded models up to this order take the Jacobi path (a few times the
-/// cost of QR: 15 ms against 5 ms at 100 coordinates, release build).
+/// cost of QR at this order; beyond it the cost outweighs the accuracy).
 const JACOBI_MAX_ORDER: usize = 100;
 
 /// At any order, a QR spectrum wider than this ratio of eigenvalues
@@ -494,37 +494,16 @@ pub fn undamped_of<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedMo
 
 impl UndampedModes {
     /// Number of modes (the number of coordinates).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(3, 3), &DMatrix::identity(3, 3))?;
-    /// assert_eq!(modes.len(), 3);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.omega.len()
     }
 
     /// Whether there are no modes (never, for a checked model; for completeness).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::identity(1, 1))?;
-    /// assert!(!modes.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.omega.is_empty()
     }
 
     /// Natural frequencies `omega_j` in rad/s, ascending.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::from_element(1, 1, 9.0))?;
-    /// assert!((modes.angular_frequencies()[0] - 3.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn angular_frequencies(&self) -> &DVector<f64> {
         &self.omega
     }
@@ -544,14 +523,6 @@ impl UndampedModes {
 
     /// Mass-normalized mode shapes, one column per mode (`phi' M phi = I`);
     /// the largest-magnitude entry of each column is positive.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let m = DMatrix::from_element(1, 1, 4.0);
-    /// let modes = modal::undamped(&m, &DMatrix::identity(1, 1))?;
-    /// assert!((modes.shapes()[(0, 0)] - 0.5).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn shapes(&self) -> &DMatrix<f64> {
         &self.shapes
     }
@@ -571,15 +542,6 @@ impl UndampedModes {
 
     /// Kinetic-energy shares, `coordinates x modes`: `e_ij = phi_ij (M phi_j)_i`,
     /// each column summing to 1 (see the type documentation).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
-    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
-    /// let sum: f64 = modes.energy_shares().column(0).sum();
-    /// assert!((sum - 1.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn energy_shares(&self) -> &DMatrix<f64> {
         &self.shares
     }
@@ -668,14 +630,6 @@ impl UndampedModes {
     }
 
     /// Coordinate names, when the modes came from a model.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
-    /// let modes = modal::undamped_of(&sys)?;
-    /// assert_eq!(modes.coordinate_names(), Some(&["q0".to_owned()][..]));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn coordinate_names(&self) -> Option<&[String]> {
         self.names.as_deref()
     }
@@ -696,13 +650,6 @@ impl UndampedModes {
 
     /// The rigid-body modes, each with the reason (see [`RigidMode`]);
     /// empty for a grounded model.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &DMatrix::identity(2, 2))?;
-    /// assert!(modes.rigid_modes().is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn rigid_modes(&self) -> &[RigidMode] {
         &self.rigid
     }

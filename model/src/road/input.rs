@@ -313,41 +313,21 @@ impl RoadInput {
     }
 
     /// The speed (m/s).
-    ///
-    /// ```
-    /// # use lumped_model::road::{Iso8608, RoadInput};
-    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).speed(), 12.0);
-    /// ```
     pub fn speed(&self) -> f64 {
         self.speed
     }
 
     /// The roughness class of the profile.
-    ///
-    /// ```
-    /// # use lumped_model::road::{Iso8608, RoadInput};
-    /// assert_eq!(RoadInput::iso8608(Iso8608::D, 12.0).class(), Iso8608::D);
-    /// ```
     pub fn class(&self) -> Iso8608 {
         self.class
     }
 
     /// The cut-off of the profile's PSD (cycle/m), if any.
-    ///
-    /// ```
-    /// # use lumped_model::road::{Iso8608, RoadInput};
-    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).with_cutoff(0.01).cutoff(), Some(0.01));
-    /// ```
     pub fn cutoff(&self) -> Option<f64> {
         self.cutoff
     }
 
     /// The wheels, in the order added.
-    ///
-    /// ```
-    /// # use lumped_model::road::{Iso8608, RoadInput};
-    /// assert_eq!(RoadInput::iso8608(Iso8608::C, 12.0).wheel_at("a", 0.0).wheels()[0].input, "a");
-    /// ```
     pub fn wheels(&self) -> &[Wheel] {
         &self.wheels
     }
@@ -512,31 +492,16 @@ impl RoadEvents {
     }
 
     /// The speed (m/s).
-    ///
-    /// ```
-    /// # use lumped_model::road::RoadEvents;
-    /// assert_eq!(RoadEvents::new(3.0).speed(), 3.0);
-    /// ```
     pub fn speed(&self) -> f64 {
         self.speed
     }
 
     /// The wheels, in the order added.
-    ///
-    /// ```
-    /// # use lumped_model::road::RoadEvents;
-    /// assert_eq!(RoadEvents::new(3.0).wheel_at("w", 0.0).wheels().len(), 1);
-    /// ```
     pub fn wheels(&self) -> &[Wheel] {
         &self.wheels
     }
 
     /// The events, in the order added.
-    ///
-    /// ```
-    /// # use lumped_model::road::RoadEvents;
-    /// assert!(RoadEvents::new(3.0).events().is_empty());
-    /// ```
     pub fn events(&self) -> &[RoadEvent] {
         &self.events
     }

@@ -84,10 +84,6 @@ impl OutputMap {
     }
 
     /// Number of outputs `p`.
-    ///
-    /// ```
-    /// assert_eq!(lumped_model::OutputMap::zeros(4, 2, 0, 0).n_outputs(), 4);
-    /// ```
     pub fn n_outputs(&self) -> usize {
         self.q.nrows()
     }

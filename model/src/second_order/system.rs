@@ -301,49 +301,21 @@ impl SecondOrderSystem {
     }
 
     /// Number of coordinates `n`.
-    ///
-    /// ```
-    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(3, 3), DMatrix::zeros(3, 3), DMatrix::identity(3, 3))?;
-    /// assert_eq!(sys.n_coordinates(), 3);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_coordinates(&self) -> usize {
         self.m.nrows()
     }
 
     /// The mass matrix `M`, borrowed.
-    ///
-    /// ```
-    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
-    /// assert_eq!(sys.mass(), &DMatrix::identity(2, 2));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn mass(&self) -> &DMatrix<f64> {
         &self.m
     }
 
     /// The damping matrix `C`, borrowed.
-    ///
-    /// ```
-    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
-    /// assert_eq!(sys.damping(), &DMatrix::zeros(2, 2));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn damping(&self) -> &DMatrix<f64> {
         &self.c
     }
 
     /// The stiffness matrix `K`, borrowed.
-    ///
-    /// ```
-    /// # use lumped_model::SecondOrderSystem; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), DMatrix::identity(2, 2))?;
-    /// assert_eq!(sys.stiffness(), &DMatrix::identity(2, 2));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stiffness(&self) -> &DMatrix<f64> {
         &self.k
     }

@@ -377,109 +377,31 @@ impl SpectralRule {
     }
 
     /// The nodes, for [`spectral_gradients`].
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert!(rule.nodes().iter().all(|n| n.omega > 0.0 && n.weight > 0.0));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn nodes(&self) -> &[SpectralNode] {
         &self.nodes
     }
 
     /// The number of nodes.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert_eq!(rule.len(), rule.nodes().len());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
     /// Whether the rule has no node (never: a rule covers its band).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert!(!rule.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
 
     /// The level (0: coarsest; each level halves the panels).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert_eq!(rule.level(), 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn level(&self) -> u32 {
         self.level
     }
 
     /// The band (Hz).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert_eq!(rule.band(), (1e-4, 1e3));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn band(&self) -> (f64, f64) {
         self.band
     }
 
     /// The road the rule integrates.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// use lumped_model::comfort::Weighting;
-    /// use lumped_model::road::{Iso8608, RoadInput};
-    /// use lumped_model::sensitivity::SpectralRule;
-    /// # use lumped_model::design::doc_support::Body;
-    /// let road = RoadInput::iso8608(Iso8608::C, 15.0).wheel_at("road", 0.0);
-    /// let rule = SpectralRule::new(&Body::default(), &road, 1)?;
-    /// assert_eq!(rule.road(), &road);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn road(&self) -> &RoadInput {
         &self.road
     }

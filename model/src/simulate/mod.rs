@@ -25,6 +25,24 @@
 //! recursion is advanced many samples per product, at `O(p n)` a sample
 //! instead of `O(n^2)` (see `outputs.rs`); the outputs agree with those of
 //! the full record to rounding.
+//!
+//! # Examples
+//!
+//! ```
+//! use lumped_model::{StateSpace, simulate::{self, StepSettings}};
+//! use nalgebra::DMatrix;
+//!
+//! // x' = -2 x + 2 u: unit DC gain, time constant 0.5 s
+//! let sys = StateSpace::new(
+//!     DMatrix::from_element(1, 1, -2.0),
+//!     DMatrix::from_element(1, 1, 2.0),
+//!     DMatrix::from_element(1, 1, 1.0),
+//!     DMatrix::zeros(1, 1),
+//! )?;
+//! let r = simulate::step(&sys, &StepSettings::new(0, 0.5).with_time_step(0.01))?;
+//! assert!((r.outputs()[(0, 50)] - (1.0 - (-1.0_f64).exp())).abs() < 1e-12);
+//! # Ok::<(), lumped_model::Error>(())
+//! ```
 
 mod fixed;
 mod kernel;

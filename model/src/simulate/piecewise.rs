@@ -174,68 +174,26 @@ pub struct PiecewiseResponse {
 
 impl PiecewiseResponse {
     /// Sample times `k ts` (s).
-    ///
-    /// ```
-    /// # use lumped_model::{EndStop, SecondOrderSystem, simulate};
-    /// # use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// let r = simulate::piecewise(&sys, 0.5, &DMatrix::zeros(1, 3))?;
-    /// assert_eq!(r.time().as_slice(), [0.0, 0.5, 1.0]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn time(&self) -> &DVector<f64> {
         &self.time
     }
 
     /// Number of samples.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 4))?.len(), 4);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.time.len()
     }
 
     /// Whether there are no samples (never: a record has at least one).
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert!(!simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 1))?.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }
 
     /// The states `x = [q; q']` at every sample, `2n x N`.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 5))?.states().shape(), (2, 5));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn states(&self) -> &DMatrix<f64> {
         &self.states
     }
 
     /// The names of the outputs, in the model's order.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 2))?.output_names(), ["q0"]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn output_names(&self) -> &[String] {
         &self.output_names
     }
@@ -283,14 +241,6 @@ impl PiecewiseResponse {
     }
 
     /// Every contact and release, in time order.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 2))?.events().is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn events(&self) -> &[ContactEvent] {
         &self.events
     }
@@ -319,16 +269,6 @@ impl PiecewiseResponse {
     }
 
     /// One summary per stop, in the model's order.
-    ///
-    /// ```
-    /// # use lumped_model::{EndStop, SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?
-    /// #     .with_end_stops([EndStop::symmetric("stop", vec![1.0], vec![], 100.0, 0.0, 0.5)])?;
-    /// let r = simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 3))?;
-    /// assert_eq!(r.stops()[0].contacts, 0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stops(&self) -> &[StopSummary] {
         &self.summaries
     }

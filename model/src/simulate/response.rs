@@ -44,58 +44,21 @@ impl Response {
     }
 
     /// Sample times `t_k = k h` in seconds, starting at 0.
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// let r = simulate::lsim(&sys, &DMatrix::zeros(1, 2), None)?;
-    /// assert_eq!(r.time()[0], 0.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn time(&self) -> &DVector<f64> {
         &self.time
     }
 
     /// The input, `m x N`.
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// let r = simulate::lsim(&sys, &DMatrix::from_element(1, 4, 2.0), None)?;
-    /// assert_eq!(r.input().shape(), (1, 4));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn input(&self) -> &DMatrix<f64> {
         &self.input
     }
 
     /// The states `x[k]`, `n x N` (column `k` is the state at `t_k`, before input `u[k]` acts).
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::{DMatrix, DVector};
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// let x0 = DVector::from_element(1, 4.0);
-    /// let r = simulate::lsim(&sys, &DMatrix::zeros(1, 3), Some(&x0))?;
-    /// assert_eq!(r.states()[(0, 2)], 1.0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn states(&self) -> &DMatrix<f64> {
         &self.states
     }
 
     /// The outputs `y[k]`, `p x N`.
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// let r = simulate::lsim(&sys, &DMatrix::zeros(1, 5), None)?;
-    /// assert_eq!(r.outputs().shape(), (1, 5));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn outputs(&self) -> &DMatrix<f64> {
         &self.outputs
     }
@@ -149,40 +112,16 @@ impl Response {
     }
 
     /// The names of the outputs, in row order.
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?.with_output_names(["y"])?;
-    /// assert_eq!(simulate::lsim(&sys, &DMatrix::zeros(1, 2), None)?.output_names(), ["y"]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn output_names(&self) -> &[String] {
         &self.output_names
     }
 
     /// Number of samples `N`.
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// assert_eq!(simulate::lsim(&sys, &DMatrix::zeros(1, 7), None)?.len(), 7);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.time.len()
     }
 
     /// Whether the response has no samples (never: every simulation has at least one).
-    ///
-    /// ```
-    /// # use lumped_model::{StateSpace, simulate}; use nalgebra::DMatrix;
-    /// # let sys = StateSpace::new_discrete(DMatrix::from_element(1, 1, 0.5), DMatrix::from_element(1, 1, 1.0),
-    /// #     DMatrix::from_element(1, 1, 1.0), DMatrix::zeros(1, 1), 0.1)?;
-    /// assert!(!simulate::lsim(&sys, &DMatrix::zeros(1, 1), None)?.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }

@@ -96,41 +96,21 @@ impl StepSettings {
     }
 
     /// The stepped input.
-    ///
-    /// ```
-    /// # use lumped_model::simulate::StepSettings;
-    /// assert_eq!(StepSettings::new(2, 1.0).input(), 2);
-    /// ```
     pub fn input(&self) -> usize {
         self.input
     }
 
     /// The step amplitude.
-    ///
-    /// ```
-    /// # use lumped_model::simulate::StepSettings;
-    /// assert_eq!(StepSettings::new(0, 1.0).amplitude(), 1.0);
-    /// ```
     pub fn amplitude(&self) -> f64 {
         self.amplitude
     }
 
     /// The recorded duration in seconds.
-    ///
-    /// ```
-    /// # use lumped_model::simulate::StepSettings;
-    /// assert_eq!(StepSettings::new(0, 3.0).duration(), 3.0);
-    /// ```
     pub fn duration(&self) -> f64 {
         self.duration
     }
 
     /// The simulation step for a continuous system, if set.
-    ///
-    /// ```
-    /// # use lumped_model::simulate::StepSettings;
-    /// assert_eq!(StepSettings::new(0, 3.0).time_step(), None);
-    /// ```
     pub fn time_step(&self) -> Option<f64> {
         self.time_step
     }

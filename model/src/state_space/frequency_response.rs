@@ -168,6 +168,97 @@ impl FrequencyResponse {
     }
 }
 
+/// A summary: the sizes, the names, the frequency range (rad/s and Hz) and,
+/// for each output/input pair, the peak gain `|G|` and the frequency where
+/// it occurs (the first sixteen pairs, then their count).
+///
+/// # Examples
+///
+/// ```
+/// use lumped_model::StateSpace;
+/// use nalgebra::DMatrix;
+///
+/// // m x'' + c x' + k x = u with wn = 20 rad/s, zeta = 0.01
+/// let sys = StateSpace::new(
+///     DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -400.0, -0.4]),
+///     DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+///     DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+///     DMatrix::zeros(1, 1),
+/// )?
+/// .with_names(["x", "v"], ["force"], ["travel"])?;
+/// let text = sys.frequency_response(&[1.0, 20.0, 100.0])?.to_string();
+/// let lines: Vec<&str> = text.lines().collect();
+/// assert_eq!(lines[0], "frequency response: 1 output, 1 input, 3 frequencies from 1.000 to 100.0 rad/s (0.1592 to 15.92 Hz)");
+/// assert_eq!(lines[1], "  outputs: travel");
+/// assert_eq!(lines[2], "  inputs:  force");
+/// // at resonance |G| = 1 / (c wn) = 0.125
+/// assert_eq!(lines[4], "  travel <- force: 0.1250 at 20.00 rad/s (3.183 Hz)");
+/// # Ok::<(), lumped_model::Error>(())
+/// ```
+impl std::fmt::Display for FrequencyResponse {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::display::{count, names, sig4};
+        use crate::units::hz_of_omega;
+        const SHOWN: usize = 16;
+        write!(
+            f,
+            "frequency response: {}, {}, {}",
+            count(self.n_outputs(), "output", "outputs"),
+            count(self.n_inputs(), "input", "inputs"),
+            count(self.omega.len(), "frequency", "frequencies"),
+        )?;
+        let low = self.omega.iter().copied().fold(f64::INFINITY, f64::min);
+        let high = self.omega.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if self.omega.is_empty() {
+            writeln!(f)?;
+        } else {
+            writeln!(
+                f,
+                " from {} to {} rad/s ({} to {} Hz)",
+                sig4(low),
+                sig4(high),
+                sig4(hz_of_omega(low)),
+                sig4(hz_of_omega(high)),
+            )?;
+        }
+        writeln!(f, "  outputs: {}", names(&self.output_names))?;
+        writeln!(f, "  inputs:  {}", names(&self.input_names))?;
+        let pairs = self.n_outputs() * self.n_inputs();
+        if self.omega.is_empty() || pairs == 0 {
+            return Ok(());
+        }
+        writeln!(f, "  peak |G| (output <- input):")?;
+        for (shown, (i, j)) in (0..self.n_outputs())
+            .flat_map(|i| (0..self.n_inputs()).map(move |j| (i, j)))
+            .enumerate()
+        {
+            if shown == SHOWN {
+                return writeln!(f, "  … ({pairs} pairs in all)");
+            }
+            // the first largest |G|; NaN never wins
+            let (k, peak) = self
+                .values
+                .iter()
+                .map(|g| g[(i, j)].norm())
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |best, (k, v)| {
+                    if v > best.1 { (k, v) } else { best }
+                });
+            let w = self.omega[k];
+            writeln!(
+                f,
+                "  {} <- {}: {} at {} rad/s ({} Hz)",
+                self.output_names[i],
+                self.input_names[j],
+                sig4(peak),
+                sig4(w),
+                sig4(hz_of_omega(w)),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// Phases in degrees with jumps of more than 180 degrees removed.
 fn unwrapped_degrees(values: &[Complex<f64>]) -> Vec<f64> {
     let mut out: Vec<f64> = Vec::with_capacity(values.len());

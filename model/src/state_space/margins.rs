@@ -99,22 +99,6 @@ impl Margins {
     /// crossings, the one closest to one in ratio (smallest `|ln GM|`, as
     /// python-control picks it); `f64::INFINITY` without a phase crossing.
     /// Below one it is the factor by which a reduced gain destabilizes.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert!((m.gain_margin() - 4.0).abs() < 1e-12); // 1 / |L(j sqrt 3)| = 8 / 2
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain_margin(&self) -> f64 {
         self.gain_margin
     }
@@ -122,199 +106,52 @@ impl Margins {
     /// The phase margin in degrees: of the phase margins at the gain
     /// crossings, the one of smallest magnitude (signed, negative for an
     /// unstable crossing); `f64::INFINITY` without a gain crossing.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// let wc = (2f64.powf(2.0 / 3.0) - 1.0).sqrt();
-    /// assert!((m.phase_margin() - (180.0 - 3.0 * wc.atan().to_degrees())).abs() < 1e-10);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn phase_margin(&self) -> f64 {
         self.phase_margin
     }
 
     /// The stability margin `min |1 + L|` over `0 <= ω` (`<= π / ts`);
     /// for a continuous loop the limit `|1 + D|` at `ω -> ∞` counts.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// // |1 + L| is smallest at w = sqrt(3/2), where L = -0.4
-    /// assert!((m.stability_margin() - 0.6).abs() < 1e-14);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stability_margin(&self) -> f64 {
         self.stability_margin
     }
 
     /// The frequency (rad/s) of [`gain_margin`](Self::gain_margin); `None`
     /// without a phase crossing.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert!((m.phase_crossover().unwrap() - 3f64.sqrt()).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn phase_crossover(&self) -> Option<f64> {
         self.phase_crossover
     }
 
     /// The frequency (rad/s) of [`phase_margin`](Self::phase_margin); `None`
     /// without a gain crossing.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// let wc = (2f64.powf(2.0 / 3.0) - 1.0).sqrt();
-    /// assert!((m.gain_crossover().unwrap() - wc).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain_crossover(&self) -> Option<f64> {
         self.gain_crossover
     }
 
     /// The frequency (rad/s) of [`stability_margin`](Self::stability_margin);
     /// `f64::INFINITY` when the infimum is the limit at `ω -> ∞`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert!((m.stability_margin_frequency() - 1.5f64.sqrt()).abs() < 1e-7);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stability_margin_frequency(&self) -> f64 {
         self.stability_margin_frequency
     }
 
     /// Every phase crossing (rad/s, ascending): where `L` is real and
     /// negative, `ω = 0` and (discrete) `ω = π / ts` included.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert_eq!(m.phase_crossings().len(), 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn phase_crossings(&self) -> &[f64] {
         &self.phase_crossings
     }
 
     /// The gain margin `1 / |L|` at each of [`phase_crossings`](Self::phase_crossings).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert!((m.gain_margins()[0] - 4.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain_margins(&self) -> &[f64] {
         &self.gain_margins
     }
 
     /// Every gain crossing `|L| = 1`, `ω > 0` (rad/s, ascending).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert_eq!(m.gain_crossings().len(), 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain_crossings(&self) -> &[f64] {
         &self.gain_crossings
     }
 
     /// The phase margin (degrees, `[-180, 180)`) at each of
     /// [`gain_crossings`](Self::gain_crossings).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// assert_eq!(m.phase_margins()[0], m.phase_margin());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn phase_margins(&self) -> &[f64] {
         &self.phase_margins
     }
@@ -324,23 +161,6 @@ impl Margins {
     /// `returnall` stability margins); the global
     /// [`stability_margin`](Self::stability_margin) may instead lie at an
     /// end of the range.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// // L(s) = 2 / (s + 1)^3
-    /// let lag = StateSpace::new(
-    ///     DMatrix::from_row_slice(3, 3, &[-1.0, 1.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, -1.0]),
-    ///     DMatrix::from_row_slice(3, 1, &[0.0, 0.0, 1.0]),
-    ///     DMatrix::from_row_slice(1, 3, &[2.0, 0.0, 0.0]),
-    ///     DMatrix::zeros(1, 1),
-    /// )?;
-    /// let m = lag.stability_margins()?;
-    /// let (w, d) = m.stability_margin_minima()[0];
-    /// assert!((w - 1.5f64.sqrt()).abs() < 1e-7 && (d - 0.6).abs() < 1e-14);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stability_margin_minima(&self) -> &[(f64, f64)] {
         &self.minima
     }

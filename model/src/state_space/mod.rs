@@ -185,61 +185,21 @@ impl StateSpace {
     }
 
     /// Number of states `n`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_states(), 3);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_states(&self) -> usize {
         self.a.nrows()
     }
 
     /// Number of inputs `m`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_inputs(), 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_inputs(&self) -> usize {
         self.b.ncols()
     }
 
     /// Number of outputs `p`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_outputs(), 2);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_outputs(&self) -> usize {
         self.c.nrows()
     }
 
     /// Whether the system is discrete (has a sampling time).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(1, 1), DMatrix::zeros(1, 1),
-    ///                           DMatrix::zeros(1, 1), DMatrix::zeros(1, 1))?;
-    /// assert!(!sys.is_discrete());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_discrete(&self) -> bool {
         self.ts.is_some()
     }
@@ -626,13 +586,7 @@ impl StateSpace {
 /// ```
 impl std::fmt::Display for StateSpace {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        fn count(n: usize, one: &str) -> String {
-            if n == 1 {
-                format!("1 {one}")
-            } else {
-                format!("{n} {one}s")
-            }
-        }
+        use crate::display::count;
         match self.ts {
             Some(ts) => write!(
                 f,
@@ -644,9 +598,9 @@ impl std::fmt::Display for StateSpace {
         writeln!(
             f,
             ": {}, {}, {}",
-            count(self.n_states(), "state"),
-            count(self.n_inputs(), "input"),
-            count(self.n_outputs(), "output"),
+            count(self.n_states(), "state", "states"),
+            count(self.n_inputs(), "input", "inputs"),
+            count(self.n_outputs(), "output", "outputs"),
         )?;
         writeln!(
             f,

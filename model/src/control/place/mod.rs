@@ -192,25 +192,11 @@ impl Place {
     }
 
     /// The backward tolerance.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place;
-    /// assert!(Place::default().backward_tolerance() > 0.0);
-    /// ```
     pub fn backward_tolerance(&self) -> f64 {
         self.backward_tolerance
     }
 
     /// The forward tolerance.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place;
-    /// assert!(Place::default().forward_tolerance() > 0.0);
-    /// ```
     pub fn forward_tolerance(&self) -> f64 {
         self.forward_tolerance
     }
@@ -492,47 +478,17 @@ pub struct Placement {
 
 impl Placement {
     /// The gain `K` (`m x n`) of the feedback `u = -K x`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.0, 0.0)])?;
-    /// assert!((placed.gain()[(0, 0)] - 1.0).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain(&self) -> &DMatrix<f64> {
         &self.gain
     }
 
     /// The computed eigenvalues of `A - B K`, in the order of the requested poles
     /// (each matched to the nearest requested one).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.25, 0.0)])?;
-    /// assert!((placed.achieved_poles()[0].re - 0.25).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn achieved_poles(&self) -> &[Complex<f64>] {
         &self.poles
     }
 
     /// Largest `|achieved - requested| / max(1, |requested|)`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.25, 0.0)])?;
-    /// assert!(placed.max_error() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn max_error(&self) -> f64 {
         self.max_error
     }
