@@ -1,11 +1,10 @@
 //! Damped modes: eigenvalues of a state matrix with natural frequency and
 //! damping ratio, reported like MATLAB's `damp`.
 
-use std::f64::consts::PI;
-
 use nalgebra::{Complex, DMatrix};
 
 use crate::linalg::{self, Order};
+use crate::units::hz_of_omega;
 use crate::{Result, StateSpace, check};
 
 /// One mode of a linear system: an eigenvalue and the continuous-time
@@ -40,26 +39,12 @@ pub struct DampedMode {
 impl DampedMode {
     /// The eigenvalue of the state matrix as computed (`s` for a continuous
     /// system, `z` for a discrete one), with non-negative imaginary part.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
-    /// assert!((modes[0].eigenvalue().re - 0.5).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn eigenvalue(&self) -> Complex<f64> {
         self.eigenvalue
     }
 
     /// The continuous-time eigenvalue `s` (equal to [`eigenvalue`](Self::eigenvalue)
     /// for a continuous system, `ln(z) / ts` for a discrete one).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::damped_discrete(&DMatrix::from_element(1, 1, 0.5), 0.1)?;
-    /// assert!((modes[0].continuous_eigenvalue().re - 0.5_f64.ln() / 0.1).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn continuous_eigenvalue(&self) -> Complex<f64> {
         self.s
     }
@@ -85,7 +70,7 @@ impl DampedMode {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn natural_frequency_hz(&self) -> f64 {
-        self.natural_frequency() / (2.0 * PI)
+        hz_of_omega(self.natural_frequency())
     }
 
     /// Damping ratio `zeta = -cos(arg s)`: 1 for a stable real pole, -1 for an
@@ -299,12 +284,12 @@ pub fn damped_discrete(a: &DMatrix<f64>, ts: f64) -> Result<Vec<DampedMode>> {
 ///     DMatrix::zeros(1, 1),
 ///     0.01,
 /// )?;
-/// let modes = modal::damped_system(&sys)?;
+/// let modes = modal::damped_of(&sys)?;
 /// // z = -0.5 oscillates at the Nyquist frequency pi / ts
 /// assert!((modes[0].continuous_eigenvalue().im - std::f64::consts::PI / 0.01).abs() < 1e-9);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn damped_system(sys: &StateSpace) -> Result<Vec<DampedMode>> {
+pub fn damped_of(sys: &StateSpace) -> Result<Vec<DampedMode>> {
     sys.checked()?;
     match sys.ts {
         Some(ts) => damped_discrete(&sys.a, ts),

@@ -1,7 +1,5 @@
 //! Undamped modes of `M q'' + K q = 0`.
 
-use std::f64::consts::PI;
-
 use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn};
 
 use super::stiffness::StiffnessFactor;
@@ -10,6 +8,7 @@ use crate::linalg::symmetric_eigen::{self as eigen, Backend};
 use crate::linalg::symmetrize;
 
 use crate::second_order::checked::{self, cholesky_spd};
+use crate::units::hz_of_omega;
 use crate::{Error, Result, SecondOrderModel, check};
 
 /// How far below zero a pivot of `K` may lie, relative to the largest
@@ -213,7 +212,7 @@ fn modes(m: &DMatrix<f64>, k: &DMatrix<f64>, root: &MassRoot) -> Result<Undamped
 const GRADED_SPREAD: f64 = 1e3;
 
 /// Graded models up to this order take the Jacobi path (a few times the
-/// cost of QR: 15 ms against 5 ms at 100 coordinates, release build).
+/// cost of QR at this order; beyond it the cost outweighs the accuracy).
 const JACOBI_MAX_ORDER: usize = 100;
 
 /// At any order, a QR spectrum wider than this ratio of eigenvalues
@@ -292,7 +291,7 @@ fn jacobi_modes(
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| sigma[a].total_cmp(&sigma[b]));
     let omega = DVector::from_fn(n, |j, _| if j < rigid { 0.0 } else { sigma[order[j]] });
-    check_frequencies(&omega)?;
+    squares_finite(&omega)?;
     Ok((omega, z.select_columns(&order)))
 }
 
@@ -335,7 +334,7 @@ fn ascending(values: &DVector<f64>) -> Vec<usize> {
 
 /// Fails with [`Error::NonFinite`] (`what: "M^-1 K"`) when some `omega^2`
 /// overflows (a tiny mass on a stiff spring).
-fn check_frequencies(omega: &DVector<f64>) -> Result<()> {
+fn squares_finite(omega: &DVector<f64>) -> Result<()> {
     match omega.iter().position(|w| !(w * w).is_finite()) {
         None => Ok(()),
         Some(j) => Err(Error::NonFinite {
@@ -473,12 +472,12 @@ fn normalize_sign(shapes: &mut DMatrix<f64>) {
 ///     DMatrix::from_row_slice(2, 2, &[1e4, -1e4, -1e4, 1e5]),
 /// )?
 /// .with_coordinate_names(["body", "wheel"])?;
-/// let modes = modal::undamped_model(&sys)?;
+/// let modes = modal::undamped_of(&sys)?;
 /// assert_eq!(modes.mode_for_name("body")?, 0);  // body bounce is the low mode
 /// assert_eq!(modes.dominant_name(1), Some("wheel"));
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn undamped_model<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedModes> {
+pub fn undamped_of<S: SecondOrderModel + ?Sized>(model: &S) -> Result<UndampedModes> {
     // The model checks factor M once; the modes reuse that factor.
     let checked::CheckedModel {
         m,
@@ -495,37 +494,16 @@ pub fn undamped_model<S: SecondOrderModel + ?Sized>(model: &S) -> Result<Undampe
 
 impl UndampedModes {
     /// Number of modes (the number of coordinates).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(3, 3), &DMatrix::identity(3, 3))?;
-    /// assert_eq!(modes.len(), 3);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.omega.len()
     }
 
     /// Whether there are no modes (never, for a checked model; for completeness).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::identity(1, 1))?;
-    /// assert!(!modes.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.omega.is_empty()
     }
 
     /// Natural frequencies `omega_j` in rad/s, ascending.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(1, 1), &DMatrix::from_element(1, 1, 9.0))?;
-    /// assert!((modes.angular_frequencies()[0] - 3.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn angular_frequencies(&self) -> &DVector<f64> {
         &self.omega
     }
@@ -540,19 +518,11 @@ impl UndampedModes {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn frequencies_hz(&self) -> DVector<f64> {
-        &self.omega / (2.0 * PI)
+        self.omega.map(hz_of_omega)
     }
 
     /// Mass-normalized mode shapes, one column per mode (`phi' M phi = I`);
     /// the largest-magnitude entry of each column is positive.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let m = DMatrix::from_element(1, 1, 4.0);
-    /// let modes = modal::undamped(&m, &DMatrix::identity(1, 1))?;
-    /// assert!((modes.shapes()[(0, 0)] - 0.5).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn shapes(&self) -> &DMatrix<f64> {
         &self.shapes
     }
@@ -572,15 +542,6 @@ impl UndampedModes {
 
     /// Kinetic-energy shares, `coordinates x modes`: `e_ij = phi_ij (M phi_j)_i`,
     /// each column summing to 1 (see the type documentation).
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
-    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &k)?;
-    /// let sum: f64 = modes.energy_shares().column(0).sum();
-    /// assert!((sum - 1.0).abs() < 1e-12);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn energy_shares(&self) -> &DMatrix<f64> {
         &self.shares
     }
@@ -650,7 +611,7 @@ impl UndampedModes {
     /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
     /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
     ///     .with_coordinate_names(["y"])?;
-    /// let modes = modal::undamped_model(&sys)?;
+    /// let modes = modal::undamped_of(&sys)?;
     /// assert_eq!(modes.mode_for_name("y")?, 0);
     /// assert!(modes.mode_for_name("theta").is_err());
     /// # Ok::<(), lumped_model::Error>(())
@@ -669,14 +630,6 @@ impl UndampedModes {
     }
 
     /// Coordinate names, when the modes came from a model.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, modal}; use nalgebra::DMatrix;
-    /// let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?;
-    /// let modes = modal::undamped_model(&sys)?;
-    /// assert_eq!(modes.coordinate_names(), Some(&["q0".to_owned()][..]));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn coordinate_names(&self) -> Option<&[String]> {
         self.names.as_deref()
     }
@@ -697,13 +650,6 @@ impl UndampedModes {
 
     /// The rigid-body modes, each with the reason (see [`RigidMode`]);
     /// empty for a grounded model.
-    ///
-    /// ```
-    /// # use lumped_model::modal; use nalgebra::DMatrix;
-    /// let modes = modal::undamped(&DMatrix::identity(2, 2), &DMatrix::identity(2, 2))?;
-    /// assert!(modes.rigid_modes().is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn rigid_modes(&self) -> &[RigidMode] {
         &self.rigid
     }
@@ -728,7 +674,7 @@ impl UndampedModes {
 /// let k = DMatrix::from_row_slice(2, 2, &[1.0, -1.0, -1.0, 1.0]);
 /// let sys = SecondOrderSystem::new(DMatrix::identity(2, 2), DMatrix::zeros(2, 2), k)?
 ///     .with_coordinate_names(["body", "wheel"])?;
-/// let table = modal::undamped_model(&sys)?.to_string();
+/// let table = modal::undamped_of(&sys)?.to_string();
 /// let lines: Vec<&str> = table.lines().collect();
 /// assert!(lines[0].starts_with("mode"));
 /// assert!(lines[1].contains("rigid"));

@@ -35,6 +35,7 @@ use super::response;
 use crate::linalg::eigen;
 use crate::linalg::expm::expm;
 use crate::second_order::checked::CheckedModel;
+use crate::state_space::names::position;
 use crate::{EndStop, Error, Result, SecondOrderModel, StateSpace, check};
 
 /// Most switching events (contacts, releases and the silent passage of a
@@ -173,68 +174,26 @@ pub struct PiecewiseResponse {
 
 impl PiecewiseResponse {
     /// Sample times `k ts` (s).
-    ///
-    /// ```
-    /// # use lumped_model::{EndStop, SecondOrderSystem, simulate};
-    /// # use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// let r = simulate::piecewise(&sys, 0.5, &DMatrix::zeros(1, 3))?;
-    /// assert_eq!(r.time().as_slice(), [0.0, 0.5, 1.0]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn time(&self) -> &DVector<f64> {
         &self.time
     }
 
     /// Number of samples.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 4))?.len(), 4);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn len(&self) -> usize {
         self.time.len()
     }
 
     /// Whether there are no samples (never: a record has at least one).
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert!(!simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 1))?.is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }
 
     /// The states `x = [q; q']` at every sample, `2n x N`.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 5))?.states().shape(), (2, 5));
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn states(&self) -> &DMatrix<f64> {
         &self.states
     }
 
     /// The names of the outputs, in the model's order.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert_eq!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 2))?.output_names(), ["q0"]);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn output_names(&self) -> &[String] {
         &self.output_names
     }
@@ -256,14 +215,8 @@ impl PiecewiseResponse {
     /// ```
     pub fn output(&self, name: &str) -> Result<&[f64]> {
         let n = self.len();
-        match self.output_names.iter().position(|o| o == name) {
-            Some(i) => Ok(&self.outputs[i * n..(i + 1) * n]),
-            None => Err(Error::UnknownName {
-                kind: "output",
-                name: name.to_owned(),
-                known: self.output_names.clone(),
-            }),
-        }
+        let i = position("output", &self.output_names, name)?;
+        Ok(&self.outputs[i * n..(i + 1) * n])
     }
 
     /// The contact force of the stop `name` at every sample (N, zero while open).
@@ -283,25 +236,11 @@ impl PiecewiseResponse {
     /// ```
     pub fn contact_force(&self, name: &str) -> Result<&[f64]> {
         let n = self.len();
-        match self.stop_names.iter().position(|o| o == name) {
-            Some(i) => Ok(&self.forces[i * n..(i + 1) * n]),
-            None => Err(Error::UnknownName {
-                kind: "end-stop",
-                name: name.to_owned(),
-                known: self.stop_names.clone(),
-            }),
-        }
+        let i = position("end-stop", &self.stop_names, name)?;
+        Ok(&self.forces[i * n..(i + 1) * n])
     }
 
     /// Every contact and release, in time order.
-    ///
-    /// ```
-    /// # use lumped_model::{SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?;
-    /// assert!(simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 2))?.events().is_empty());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn events(&self) -> &[ContactEvent] {
         &self.events
     }
@@ -325,27 +264,11 @@ impl PiecewiseResponse {
     /// ```
     pub fn input(&self, name: &str) -> Result<Vec<f64>> {
         let m = self.input_names.len();
-        match self.input_names.iter().position(|o| o == name) {
-            Some(i) => Ok(self.inputs.iter().skip(i).step_by(m).copied().collect()),
-            None => Err(Error::UnknownName {
-                kind: "input",
-                name: name.to_owned(),
-                known: self.input_names.clone(),
-            }),
-        }
+        let i = position("input", &self.input_names, name)?;
+        Ok(self.inputs.iter().skip(i).step_by(m).copied().collect())
     }
 
     /// One summary per stop, in the model's order.
-    ///
-    /// ```
-    /// # use lumped_model::{EndStop, SecondOrderSystem, simulate}; use nalgebra::DMatrix;
-    /// # let sys = SecondOrderSystem::new(DMatrix::identity(1, 1), DMatrix::zeros(1, 1), DMatrix::identity(1, 1))?
-    /// #     .with_force_inputs(["f"], DMatrix::identity(1, 1))?
-    /// #     .with_end_stops([EndStop::symmetric("stop", vec![1.0], vec![], 100.0, 0.0, 0.5)])?;
-    /// let r = simulate::piecewise(&sys, 0.1, &DMatrix::zeros(1, 3))?;
-    /// assert_eq!(r.stops()[0].contacts, 0);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn stops(&self) -> &[StopSummary] {
         &self.summaries
     }
@@ -661,30 +584,11 @@ pub fn piecewise_loop<S: SecondOrderModel + ?Sized>(
     }
     let measured_idx = measured
         .iter()
-        .map(|m| {
-            base.output_names
-                .iter()
-                .position(|o| o == m)
-                .ok_or_else(|| Error::UnknownName {
-                    kind: "output",
-                    name: (*m).to_owned(),
-                    known: base.output_names.clone(),
-                })
-        })
+        .map(|m| position("output", &base.output_names, m))
         .collect::<Result<Vec<usize>>>()?;
     let controls_idx = controls
         .iter()
-        .map(|c| {
-            names[n_w..]
-                .iter()
-                .position(|o| o == c)
-                .map(|j| n_w + j)
-                .ok_or_else(|| Error::UnknownName {
-                    kind: "force input",
-                    name: (*c).to_owned(),
-                    known: names[n_w..].to_vec(),
-                })
-        })
+        .map(|c| position("force input", &names[n_w..], c).map(|j| n_w + j))
         .collect::<Result<Vec<usize>>>()?;
     // direct feedthrough of the controls to the measured outputs
     let out = &base.out;

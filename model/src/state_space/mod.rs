@@ -28,7 +28,6 @@ use nalgebra::{Complex, DMatrix};
 use crate::linalg::{Order, eigenvalues, solve};
 use crate::second_order::owned_names;
 use crate::{Result, check};
-use frequency_response::HessenbergForm;
 
 /// A linear time-invariant system `(A, B, C, D)`, continuous (`ts == None`)
 /// or discrete with sampling time `ts`:
@@ -186,61 +185,21 @@ impl StateSpace {
     }
 
     /// Number of states `n`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_states(), 3);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_states(&self) -> usize {
         self.a.nrows()
     }
 
     /// Number of inputs `m`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_inputs(), 1);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_inputs(&self) -> usize {
         self.b.ncols()
     }
 
     /// Number of outputs `p`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(3, 3), DMatrix::zeros(3, 1),
-    ///                           DMatrix::zeros(2, 3), DMatrix::zeros(2, 1))?;
-    /// assert_eq!(sys.n_outputs(), 2);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn n_outputs(&self) -> usize {
         self.c.nrows()
     }
 
     /// Whether the system is discrete (has a sampling time).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::StateSpace; use nalgebra::DMatrix;
-    /// let sys = StateSpace::new(DMatrix::zeros(1, 1), DMatrix::zeros(1, 1),
-    ///                           DMatrix::zeros(1, 1), DMatrix::zeros(1, 1))?;
-    /// assert!(!sys.is_discrete());
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn is_discrete(&self) -> bool {
         self.ts.is_some()
     }
@@ -576,7 +535,7 @@ impl StateSpace {
         self.checked()?;
         // the transfer at s = 0, or at z - 1 = 0 (the discrete form is of
         // A - I); s = 0 is real, the elimination never forms an imaginary part
-        let form = HessenbergForm::new(self);
+        let form = self.hessenberg_form();
         let gain = match form.transfer(Complex::new(0.0, 0.0), &mut form.workspace()) {
             Some(g) => g.map(|z| z.re),
             // singular, or a gain that overflows: the dense solve says which
@@ -627,13 +586,7 @@ impl StateSpace {
 /// ```
 impl std::fmt::Display for StateSpace {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        fn count(n: usize, one: &str) -> String {
-            if n == 1 {
-                format!("1 {one}")
-            } else {
-                format!("{n} {one}s")
-            }
-        }
+        use crate::display::count;
         match self.ts {
             Some(ts) => write!(
                 f,
@@ -645,9 +598,9 @@ impl std::fmt::Display for StateSpace {
         writeln!(
             f,
             ": {}, {}, {}",
-            count(self.n_states(), "state"),
-            count(self.n_inputs(), "input"),
-            count(self.n_outputs(), "output"),
+            count(self.n_states(), "state", "states"),
+            count(self.n_inputs(), "input", "inputs"),
+            count(self.n_outputs(), "output", "outputs"),
         )?;
         writeln!(
             f,

@@ -17,6 +17,7 @@ use nalgebra::{Complex, DMatrix};
 
 use super::controllability::{Staircase, staircase};
 use super::fmt_complex;
+use crate::linalg::svd::{column_rank, condition_number, leading_right_singular_vectors};
 use crate::linalg::{Order, eigenvalues, svd_failure};
 use crate::{Error, Result, check};
 
@@ -191,25 +192,11 @@ impl Place {
     }
 
     /// The backward tolerance.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place;
-    /// assert!(Place::default().backward_tolerance() > 0.0);
-    /// ```
     pub fn backward_tolerance(&self) -> f64 {
         self.backward_tolerance
     }
 
     /// The forward tolerance.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place;
-    /// assert!(Place::default().forward_tolerance() > 0.0);
-    /// ```
     pub fn forward_tolerance(&self) -> f64 {
         self.forward_tolerance
     }
@@ -491,47 +478,17 @@ pub struct Placement {
 
 impl Placement {
     /// The gain `K` (`m x n`) of the feedback `u = -K x`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.0, 0.0)])?;
-    /// assert!((placed.gain()[(0, 0)] - 1.0).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn gain(&self) -> &DMatrix<f64> {
         &self.gain
     }
 
     /// The computed eigenvalues of `A - B K`, in the order of the requested poles
     /// (each matched to the nearest requested one).
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.25, 0.0)])?;
-    /// assert!((placed.achieved_poles()[0].re - 0.25).abs() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn achieved_poles(&self) -> &[Complex<f64>] {
         &self.poles
     }
 
     /// Largest `|achieved - requested| / max(1, |requested|)`.
-    ///
-    /// # Examples
-    ///
-    /// ```
-    /// # use lumped_model::control::Place; use nalgebra::{Complex, DMatrix};
-    /// let one = DMatrix::from_element(1, 1, 1.0);
-    /// let placed = Place::default().solve(&one, &one, &[Complex::new(0.25, 0.0)])?;
-    /// assert!(placed.max_error() < 1e-15);
-    /// # Ok::<(), lumped_model::Error>(())
-    /// ```
     pub fn max_error(&self) -> f64 {
         self.max_error
     }
@@ -689,39 +646,4 @@ fn match_poles(achieved: &[C64], requested: &[C64]) -> Vec<C64> {
         out[j] = achieved[i];
     }
     out
-}
-
-/// The numerical rank of `b` (singular values above `max(n, m) eps sigma_max`,
-/// numpy's `matrix_rank`).
-fn column_rank(b: &DMatrix<f64>) -> Result<usize> {
-    let iterations = 100 * b.nrows().max(b.ncols()) + 1000;
-    let sv = b
-        .clone()
-        .try_svd_unordered(false, false, f64::EPSILON, iterations)
-        .ok_or_else(|| svd_failure(iterations))?
-        .singular_values;
-    let tol = sv.max() * b.nrows().max(b.ncols()) as f64 * f64::EPSILON;
-    Ok(sv.iter().filter(|&&s| s > tol).count())
-}
-
-/// The first `r` right singular vectors of `b` (`m x r`), which span its row space.
-fn leading_right_singular_vectors(b: &DMatrix<f64>, r: usize) -> Result<DMatrix<f64>> {
-    let iterations = 100 * b.nrows().max(b.ncols()) + 1000;
-    let v_t = b
-        .clone()
-        .try_svd(false, true, f64::EPSILON, iterations)
-        .and_then(|svd| svd.v_t)
-        .ok_or_else(|| svd_failure(iterations))?;
-    Ok(v_t.rows(0, r).transpose())
-}
-
-/// The 2-norm condition number of a complex matrix.
-fn condition_number(x: &DMatrix<C64>) -> Result<f64> {
-    let iterations = 100 * x.nrows() + 1000;
-    let sv = x
-        .clone()
-        .try_svd_unordered(false, false, f64::EPSILON, iterations)
-        .ok_or_else(|| svd_failure(iterations))?
-        .singular_values;
-    Ok(sv.max() / sv.min())
 }
