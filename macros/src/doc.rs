@@ -3,8 +3,8 @@
 
 use std::fmt::{self, Write};
 
-use crate::assemble::{Matrices, Sparse};
-use crate::derivatives::Partial;
+use crate::differentiate::Partial;
+use crate::matrices::{Matrices, Sparse};
 use crate::model::{Model, Var};
 use crate::symbolic::{Poly, Rational, Symbol};
 
@@ -33,7 +33,7 @@ fn latex_name(base: &str, index: Option<usize>) -> String {
 fn symbol(model: &Model, s: Symbol, style: Style) -> String {
     match style {
         Style::Text => model.symbol_name(s),
-        Style::Latex => latex_name(&model.param(s).name.to_string(), s.element),
+        Style::Latex => latex_name(&model.param(s).name.to_string(), s.index),
     }
 }
 
@@ -417,10 +417,10 @@ fn write_end_stops(out: &mut String, model: &Model) -> fmt::Result {
     );
     for stop in &stops {
         let mut d = String::new();
-        for (signal, coef) in &stop.element.port {
+        for (signal, coef) in &stop.element.deflection {
             let v = match signal {
-                crate::model::Signal::Q(i) => &model.coords[*i],
-                crate::model::Signal::W(i) => &model.disp_inputs[*i],
+                crate::linear::Signal::Q(i) => &model.coords[*i],
+                crate::linear::Signal::W(i) => &model.disp_inputs[*i],
                 _ => continue,
             };
             push_product(&mut d, model, coef, &var(v, 0, Style::Text), Style::Text);
@@ -522,7 +522,7 @@ mod tests {
             panic!("{model:?}", model = model.err())
         };
         let mx = crate::assemble::assemble(&model).unwrap_or_default();
-        let partials = crate::derivatives::differentiate(&model, &mx).unwrap_or_default();
+        let partials = crate::differentiate::differentiate(&model, &mx).unwrap_or_default();
         let doc = rustdoc(&model, &mx, &partials);
         let listing = doc
             .split("# Parameter derivatives")
@@ -581,7 +581,7 @@ dK/dr: (y, theta) -k[1]*l/r^2; (theta, theta) -2*k[1]*l^2/r^3
             latex.contains("\\frac{\\mathit{cus} \\mathit{l}}{2}"),
             "{latex}"
         );
-        let partials = crate::derivatives::differentiate(&model, &mx).unwrap_or_default();
+        let partials = crate::differentiate::differentiate(&model, &mx).unwrap_or_default();
         let doc = rustdoc(&model, &mx, &partials);
         assert!(doc.contains("[ ms  0   ]"), "{doc}");
         assert!(

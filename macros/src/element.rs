@@ -6,9 +6,8 @@
 //! none of them matches on the kind. Adding a kind touches this file, the
 //! grammar (`parse`) and the language reference only.
 
-use crate::assemble::{Block, Matrices};
-use crate::check::lower::Lin;
-use crate::model::{Linear, Signal};
+use crate::linear::{Affine, Linear, Signal};
+use crate::matrices::{Block, Matrices};
 use crate::parse;
 use crate::symbolic::{Overflow, Poly, Rational};
 
@@ -66,10 +65,10 @@ pub struct Spec {
     pub coordinates_only: Option<&'static str>,
 }
 
-impl parse::ElementKind {
+impl parse::ElementKeyword {
     /// The arguments and connection this kind takes.
     pub fn spec(self) -> Spec {
-        use parse::ElementKind as K;
+        use parse::ElementKeyword as K;
         let ports = |args| Spec {
             args,
             placement: Placement::Ports,
@@ -115,9 +114,9 @@ impl ElementKind {
     /// # Panics
     ///
     /// When `args` do not follow `kind.spec().args`: the checker lowers them from that list.
-    pub fn build(kind: parse::ElementKind, args: Vec<ArgValue>) -> ElementKind {
+    pub fn build(kind: parse::ElementKeyword, args: Vec<ArgValue>) -> ElementKind {
         use ArgValue::{Coefficient as C, ForceInput as U};
-        use parse::ElementKind as K;
+        use parse::ElementKeyword as K;
         match (kind, args.as_slice()) {
             (K::Spring, [C(k)]) => ElementKind::Spring(k.clone()),
             (K::Damper, [C(c)]) => ElementKind::Damper(c.clone()),
@@ -174,14 +173,14 @@ impl ElementKind {
 
     /// The deflection `d` of an element with ports `d` as `deflection(label)`
     /// gives it; `None` for a point mass, which has one port.
-    pub fn deflection(&self, d: &Lin) -> Option<Lin> {
+    pub fn deflection(&self, d: &Affine) -> Option<Affine> {
         (!matches!(self, ElementKind::PointMass(_))).then(|| d.clone())
     }
 
     /// The force it transmits at deflection `d`, as `force(label)` gives it;
     /// `None` for a point mass, which has no force of its own, and for an
     /// end-stop, whose force is not linear.
-    pub fn force(&self, d: &Lin) -> Result<Option<Lin>, Overflow> {
+    pub fn force(&self, d: &Affine) -> Result<Option<Affine>, Overflow> {
         Ok(match self {
             ElementKind::Spring(k) => Some(d.scale(k)?),
             ElementKind::Damper(c) => Some(rate(d).scale(c)?),
@@ -190,7 +189,7 @@ impl ElementKind {
             ElementKind::Force(u) => {
                 let mut s = Linear::new();
                 s.insert(Signal::U(*u), Poly::constant(Rational::ONE));
-                Some(Lin::from_linear(s))
+                Some(Affine::from_linear(s))
             }
             ElementKind::PointMass(_) | ElementKind::EndStop { .. } => None,
         })
@@ -221,7 +220,7 @@ impl ElementKind {
 ///
 /// On a signal without a rate in the model (`q''`, `w'`, `u`): deflections
 /// hold `q` and `w`, and only coordinate-only ports are differentiated twice.
-fn rate(d: &Lin) -> Lin {
+fn rate(d: &Affine) -> Affine {
     let signals = d
         .signals
         .iter()
@@ -235,5 +234,5 @@ fn rate(d: &Lin) -> Lin {
             (ds, p.clone())
         })
         .collect();
-    Lin::from_linear(signals)
+    Affine::from_linear(signals)
 }

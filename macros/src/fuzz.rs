@@ -13,10 +13,10 @@ use std::fmt::Write;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-use crate::assemble::Sparse;
+use crate::matrices::Sparse;
 use crate::model::{Model, default_of};
 use crate::symbolic::Symbol;
-use crate::{assemble, check, derivatives, parse, pipeline};
+use crate::{assemble, check, differentiate, parse, pipeline};
 
 /// Literal coefficients of port terms: exact in both `f64` and the compiler's rationals.
 const LITERALS: [f64; 5] = [1.0, -1.0, 2.0, 0.5, -0.25];
@@ -470,11 +470,11 @@ fn run(case: &Case) -> Result<(), TestCaseError> {
 /// the truncation error `O(h^2)` far below the tolerance.
 fn derivatives_match_central_differences(
     model: &Model,
-    mx: &assemble::Matrices,
+    mx: &crate::matrices::Matrices,
     source: &str,
 ) -> Result<(), TestCaseError> {
     let partials =
-        derivatives::differentiate(model, mx).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        differentiate::differentiate(model, mx).map_err(|e| TestCaseError::fail(e.to_string()))?;
     prop_assert_eq!(partials.len(), model.parameter_symbols().len());
     let at = |s: Symbol| default_of(&model.params, s);
     for partial in &partials {

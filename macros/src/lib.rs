@@ -9,20 +9,27 @@
 //!   they are expanded, `check/elements`, `check/outputs`, `check/structure`
 //!   check the sections, `check/stand_in` is what a declaration with errors
 //!   still defines;
-//! * `element`: what each element kind means (arguments, connection, roles
-//!   of its coefficients, force, deflection, contribution to the matrices),
-//!   asked by `check` and `assemble`;
-//! * `assemble`: exact symbolic matrices over `symbolic` polynomials;
-//! * `derivatives`: their exact partial derivatives by every parameter;
-//! * `expand`: Rust code, with `doc` rendering the equations.
+//! * `assemble`: exact symbolic `matrices` over `symbolic` polynomials;
+//! * `differentiate`: their exact partial derivatives by every parameter;
+//! * `expand`: Rust code, with `expand/derivatives` generating the partials'
+//!   functions and `doc` rendering the equations.
 //!
+//! Below the stages, shared by them and depending on none of them but the
+//! grammar's keywords: `model` (the checked model), `element` (what each
+//! element kind means: arguments, connection, roles of its coefficients,
+//! force, deflection, contribution to the matrices, asked by `check` and
+//! `assemble`), `linear` (linear and affine forms over the signals),
+//! `matrices` (the assembled matrices) and `symbolic` (exact polynomials).
 //! `errors` collects the errors of every stage; `pipeline` runs the stages.
+//!
+//! A module with children is `name/mod.rs`, a leaf `name.rs`, as in the
+//! rest of the workspace.
 
 #![forbid(unsafe_code)]
 
 mod assemble;
 mod check;
-mod derivatives;
+mod differentiate;
 mod doc;
 mod element;
 mod errors;
@@ -31,6 +38,8 @@ mod expand;
 mod fixtures;
 #[cfg(test)]
 mod fuzz;
+mod linear;
+mod matrices;
 mod model;
 mod parse;
 mod pipeline;

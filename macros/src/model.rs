@@ -2,13 +2,12 @@
 //! linear form with polynomial coefficients. Spans of the declaration are
 //! kept for the code generator (`quote_spanned!`) and the docs.
 
-use std::collections::BTreeMap;
-
 use proc_macro2::{Punct, Spacing, Span, TokenStream};
 use quote::{ToTokens, TokenStreamExt};
 use syn::{Attribute, Ident, Visibility};
 
 pub use crate::element::ElementKind;
+use crate::linear::Linear;
 use crate::symbolic::{Poly, Symbol};
 
 /// What the generated `validate()` demands of a parameter, derived from where it is used.
@@ -86,31 +85,11 @@ impl ToTokens for Site {
     }
 }
 
-/// A signal an output or port may contain.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Signal {
-    /// Coordinate `q[i]`.
-    Q(usize),
-    /// Velocity `q'[i]`.
-    V(usize),
-    /// Acceleration `q''[i]`.
-    A(usize),
-    /// Displacement input `w[i]`.
-    W(usize),
-    /// Rate of a displacement input `w'[i]`.
-    Wd(usize),
-    /// Force input `u[i]`.
-    U(usize),
-}
-
-/// A linear combination of signals with polynomial coefficients.
-pub type Linear = BTreeMap<Signal, Poly>;
-
 /// An element and where it acts.
 pub struct Element {
     pub kind: ElementKind,
     /// The deflection `d = g'q + h'w` (first port minus second); for a point mass, its port.
-    pub port: Linear,
+    pub deflection: Linear,
     /// The element as written, from its label or keyword to its `;`.
     pub site: Site,
     /// The element as messages name it: `spring`, ``spring `tyre` ``.
@@ -179,7 +158,7 @@ pub fn default_of(params: &[Param], s: Symbol) -> f64 {
     let param = params
         .get(s.param)
         .expect("every symbol refers to a declared parameter");
-    match (&param.value, s.element) {
+    match (&param.value, s.index) {
         (ParamValue::Scalar(v), None) => *v,
         (ParamValue::Array(vs), Some(i)) => *vs
             .get(i)
@@ -225,14 +204,11 @@ impl Model {
             .iter()
             .enumerate()
             .flat_map(|(param, p)| match &p.value {
-                ParamValue::Scalar(_) => vec![Symbol {
-                    param,
-                    element: None,
-                }],
+                ParamValue::Scalar(_) => vec![Symbol { param, index: None }],
                 ParamValue::Array(vs) => (0..vs.len())
                     .map(|i| Symbol {
                         param,
-                        element: Some(i),
+                        index: Some(i),
                     })
                     .collect(),
             })
@@ -264,7 +240,7 @@ impl Model {
     /// Name of a symbol as written (`ks`, `l[2]`).
     pub fn symbol_name(&self, s: Symbol) -> String {
         let base = &self.param(s).name;
-        match s.element {
+        match s.index {
             Some(i) => format!("{base}[{i}]"),
             None => base.to_string(),
         }

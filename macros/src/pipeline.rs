@@ -11,7 +11,7 @@ use proc_macro2::TokenStream;
 
 use crate::model::Model;
 use crate::parse::{self, ModelDecl, Parsed};
-use crate::{assemble, check, derivatives, expand};
+use crate::{assemble, check, differentiate, expand};
 
 /// Compiles the tokens of one `model!` invocation to Rust and the errors found.
 ///
@@ -52,7 +52,7 @@ fn compile_model(decl: &ModelDecl) -> Result<TokenStream, (syn::Error, TokenStre
         (errors, expand_stand_in(&stand_in))
     })?;
     let assembled = assemble::assemble(&model).and_then(|matrices| {
-        let partials = derivatives::differentiate(&model, &matrices)?;
+        let partials = differentiate::differentiate(&model, &matrices)?;
         Ok((matrices, partials))
     });
     match assembled {
@@ -73,7 +73,7 @@ fn expand_stand_in(stand_in: &Model) -> TokenStream {
     // a stand-in has no coefficient, so nothing can overflow
     let matrices =
         assemble::assemble(stand_in).expect("a stand-in model has no coefficients to overflow");
-    let partials = derivatives::differentiate(stand_in, &matrices)
+    let partials = differentiate::differentiate(stand_in, &matrices)
         .expect("a stand-in model has no coefficients to differentiate");
     expand::expand(stand_in, &matrices, &partials)
 }

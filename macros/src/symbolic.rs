@@ -12,6 +12,9 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Overflow;
 
+/// The message for arithmetic that left the exact `i128` rationals.
+pub const OVERFLOW: &str = "numbers too large for exact arithmetic";
+
 /// A reduced fraction `num / den` with `den > 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Rational {
@@ -170,13 +173,13 @@ impl fmt::Display for Rational {
     }
 }
 
-/// A parameter, or one element of an array parameter.
+/// A parameter, or one member of an array parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Symbol {
     /// Index into the model's parameter list.
     pub param: usize,
-    /// Element of an array parameter.
-    pub element: Option<usize>,
+    /// Index into an array parameter (`l[2]`: `Some(2)`); `None` for a scalar parameter.
+    pub index: Option<usize>,
 }
 
 /// A product of symbols with integer (possibly negative) powers, sorted.
@@ -362,10 +365,7 @@ mod tests {
     use super::{Overflow, Poly, Rational, Symbol};
 
     fn s(param: usize) -> Poly {
-        Poly::symbol(Symbol {
-            param,
-            element: None,
-        })
+        Poly::symbol(Symbol { param, index: None })
     }
 
     #[test]
@@ -412,10 +412,10 @@ mod tests {
         Ok(())
     }
 
-    fn member(param: usize, element: usize) -> Symbol {
+    fn member(param: usize, index: usize) -> Symbol {
         Symbol {
             param,
-            element: Some(element),
+            index: Some(index),
         }
     }
 
@@ -428,7 +428,7 @@ mod tests {
         let (a, b) = (s(0), s(1));
         let sa = Symbol {
             param: 0,
-            element: None,
+            index: None,
         };
         // d/da (3/2 a^2 b - a + b) = 3 a b - 1
         let p = r(3, 2).mul(&a)?.mul(&a)?.mul(&b)?.sub(&a)?.add(&b)?;
@@ -467,11 +467,11 @@ mod tests {
         let ids = [
             Symbol {
                 param: 0,
-                element: None,
+                index: None,
             },
             Symbol {
                 param: 1,
-                element: None,
+                index: None,
             },
             member(2, 1),
         ];

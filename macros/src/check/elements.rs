@@ -4,13 +4,14 @@
 use quote::ToTokens;
 use syn::{Expr, Ident};
 
-use super::lower::{Entity, LabelTarget, Lin, OVERFLOW, Place};
+use super::lower::{Context, Entity, LabelTarget};
 use super::{Checker, MAX_MEMBERS};
 use crate::element::{Arg, ArgValue, ElementKind, Placement, Spec};
 use crate::errors::suggestion;
-use crate::model::{Element, Linear, Signal, Site};
+use crate::linear::{Affine, Linear, Signal};
+use crate::model::{Element, Site};
 use crate::parse::{self, Connection, ElementItem};
-use crate::symbolic::Overflow;
+use crate::symbolic::{OVERFLOW, Overflow};
 
 impl Checker {
     pub(super) fn items(&mut self, items: &[ElementItem]) {
@@ -40,9 +41,9 @@ impl Checker {
         };
         let what = format!("loop over `{var}`");
         let start = self
-            .lowerer(Place::Coefficient, what.clone())
+            .lowerer(Context::Coefficient, what.clone())
             .integer(start);
-        let end = self.lowerer(Place::Coefficient, what).integer(end);
+        let end = self.lowerer(Context::Coefficient, what).integer(end);
         let (start, end) = (start?, end?);
         // `start..=end` is `start..end + 1`; computed in `i128` so that no
         // bound the `i64` indices accept can overflow the count
@@ -117,7 +118,7 @@ impl Checker {
 
     /// A port: signals only, and the zero port only where the ground is written as `0`.
     fn port(&mut self, e: &Expr, what: &str) -> Option<Linear> {
-        let lin = self.lowerer(Place::Port, what.to_string()).lower(e)?;
+        let lin = self.lowerer(Context::Port, what.to_string()).lower(e)?;
         if !lin.constant.is_zero() {
             self.errors.at(e, format!("{what}: a port is a linear combination of coordinates and inputs; it has a constant term"));
             return None;
@@ -166,16 +167,18 @@ impl Checker {
                 Arg::ForceInput => self.force_input(expr, &what).map(ArgValue::ForceInput),
             })
             .collect();
-        let port = self.connection(e, &spec, &what);
-        let (Some(args), Some(port)) = (args.into_iter().collect::<Option<Vec<_>>>(), port) else {
+        let deflection = self.connection(e, &spec, &what);
+        let (Some(args), Some(deflection)) =
+            (args.into_iter().collect::<Option<Vec<_>>>(), deflection)
+        else {
             return;
         };
         let kind = ElementKind::build(e.kind, args);
-        let label = self.label(e, &kind, &port, &what);
+        let label = self.label(e, &kind, &deflection, &what);
         let first = e.label.as_ref().map_or(e.kind_span, |l| l.name.span());
         self.elements.push(Element {
             kind,
-            port,
+            deflection,
             site: Site {
                 first,
                 last: e.semi.span,
@@ -202,7 +205,7 @@ impl Checker {
             return None;
         }
         let lin = {
-            let mut lw = self.lowerer(Place::Output, what.to_string());
+            let mut lw = self.lowerer(Context::Output, what.to_string());
             // resolve the name without allowing calls: only `u` or `u[i]`
             match arg {
                 Expr::Path(_) | Expr::Index(_) => lw.lower(arg),
@@ -265,7 +268,7 @@ impl Checker {
                 let gb = self.port_of(b, spec, what);
                 let (ga, gb) = (ga?, gb?);
                 let both = quote::quote!(#a, #b);
-                let Ok(d) = Lin::from_linear(ga).add(&Lin::from_linear(gb).neg()) else {
+                let Ok(d) = Affine::from_linear(ga).add(&Affine::from_linear(gb).neg()) else {
                     self.errors.at(&both, format!("{what}: {OVERFLOW}"));
                     return None;
                 };
@@ -309,7 +312,7 @@ impl Checker {
         let label = e.label.as_ref()?;
         let key = match &label.index {
             Some(ix) => Some(
-                self.lowerer(Place::Coefficient, format!("label `{}`", label.name))
+                self.lowerer(Context::Coefficient, format!("label `{}`", label.name))
                     .integer(ix)?,
             ),
             None => None,
@@ -327,7 +330,7 @@ impl Checker {
                 .at(&label.name, format!("duplicate element label `{name}`"));
             return None;
         }
-        let d = Lin::from_linear(port.clone());
+        let d = Affine::from_linear(port.clone());
         let force = match kind.force(&d) {
             Ok(force) => force,
             Err(Overflow) => {

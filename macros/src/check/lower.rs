@@ -1,7 +1,7 @@
 //! Meaning of expressions: coefficients, ports, outputs and indices.
 //!
-//! An expression lowers to a [`Lin`]: a linear combination of signals
-//! (coordinates, inputs and their rates) plus a constant, both with
+//! An expression lowers to an [`Affine`] form: a linear combination of
+//! signals (coordinates, inputs and their rates) plus a constant, both with
 //! polynomial coefficients in the parameters. Products of two signals are
 //! rejected here, so everything downstream is linear by construction.
 
@@ -11,11 +11,11 @@ use quote::ToTokens;
 use syn::{BinOp, Expr, Ident, Lit, UnOp};
 
 use crate::errors::{Errors, suggestion};
-use crate::model::{Linear, Signal};
-use crate::symbolic::{Overflow, Poly, Rational, Symbol};
+use crate::linear::{Affine, Signal};
+use crate::symbolic::{OVERFLOW, Overflow, Poly, Rational, Symbol};
 
 /// The expression of the `i`-th member of a family (or of a scalar, `i == 0`).
-type Member = Box<dyn Fn(usize) -> Lin>;
+type Member = Box<dyn Fn(usize) -> Affine>;
 
 /// What a name in scope refers to. Families record their first member and size.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,7 +43,7 @@ impl Entity {
 
 /// Where an expression stands, which decides what it may contain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Place {
+pub enum Context {
     /// A mass, stiffness or damping coefficient: parameters and numbers only.
     Coefficient,
     /// A port: coordinates and displacement inputs with parameter coefficients.
@@ -52,82 +52,11 @@ pub enum Place {
     Output,
 }
 
-/// A lowered expression: signals plus a constant.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Lin {
-    pub signals: Linear,
-    pub constant: Poly,
-}
-
-impl Lin {
-    fn constant(p: Poly) -> Lin {
-        Lin {
-            signals: Linear::new(),
-            constant: p,
-        }
-    }
-
-    fn signal(s: Signal) -> Lin {
-        let mut signals = Linear::new();
-        signals.insert(s, Poly::constant(Rational::ONE));
-        Lin {
-            signals,
-            constant: Poly::zero(),
-        }
-    }
-
-    pub fn from_linear(signals: Linear) -> Lin {
-        Lin {
-            signals,
-            constant: Poly::zero(),
-        }
-    }
-
-    fn is_constant(&self) -> bool {
-        self.signals.is_empty()
-    }
-
-    pub fn add(&self, o: &Lin) -> Result<Lin, Overflow> {
-        let mut out = self.clone();
-        for (s, p) in &o.signals {
-            let sum = out.signals.get(s).cloned().unwrap_or_default().add(p)?;
-            if sum.is_zero() {
-                out.signals.remove(s);
-            } else {
-                out.signals.insert(*s, sum);
-            }
-        }
-        out.constant.add_assign(&o.constant)?;
-        Ok(out)
-    }
-
-    pub fn scale(&self, k: &Poly) -> Result<Lin, Overflow> {
-        let mut signals = Linear::new();
-        for (s, p) in &self.signals {
-            let v = p.mul(k)?;
-            if !v.is_zero() {
-                signals.insert(*s, v);
-            }
-        }
-        Ok(Lin {
-            signals,
-            constant: self.constant.mul(k)?,
-        })
-    }
-
-    pub fn neg(&self) -> Lin {
-        Lin {
-            signals: self.signals.iter().map(|(s, p)| (*s, p.neg())).collect(),
-            constant: self.constant.neg(),
-        }
-    }
-}
-
 /// A labelled element as outputs see it: its deflection and its force.
 #[derive(Clone)]
 pub struct LabelTarget {
-    pub deflection: Option<Lin>,
-    pub force: Option<Lin>,
+    pub deflection: Option<Affine>,
+    pub force: Option<Affine>,
 }
 
 /// Names in scope while lowering.
@@ -141,10 +70,10 @@ pub struct Scope {
     pub labels: HashMap<String, HashMap<Option<i64>, LabelTarget>>,
 }
 
-/// One lowering job: the scope, the place, and a phrase naming the construct for messages.
+/// One lowering job: the scope, the context, and a phrase naming the construct for messages.
 pub struct Lowerer<'a> {
     pub scope: &'a Scope,
-    pub place: Place,
+    pub context: Context,
     pub what: String,
     pub errors: &'a mut Errors,
 }
@@ -161,9 +90,6 @@ fn plain_name(expr: &Expr) -> String {
         _ => String::new(),
     }
 }
-
-/// The message for arithmetic that left the exact `i128` rationals.
-pub const OVERFLOW: &str = "numbers too large for exact arithmetic";
 
 impl Lowerer<'_> {
     fn err(&mut self, tokens: &dyn ToTokens, message: impl std::fmt::Display) {
@@ -186,11 +112,11 @@ impl Lowerer<'_> {
     }
 
     /// Lowers `expr`; `None` after reporting an error.
-    pub fn lower(&mut self, expr: &Expr) -> Option<Lin> {
+    pub fn lower(&mut self, expr: &Expr) -> Option<Affine> {
         match expr {
             Expr::Lit(lit) => self
                 .literal(&lit.lit)
-                .map(|r| Lin::constant(Poly::constant(r))),
+                .map(|r| Affine::constant(Poly::constant(r))),
             Expr::Paren(p) => self.lower(&p.expr),
             Expr::Group(g) => self.lower(&g.expr),
             Expr::Unary(u) if matches!(u.op, UnOp::Neg(_)) => self.lower(&u.expr).map(|l| l.neg()),
@@ -224,7 +150,7 @@ impl Lowerer<'_> {
         r
     }
 
-    fn binary(&mut self, b: &syn::ExprBinary) -> Option<Lin> {
+    fn binary(&mut self, b: &syn::ExprBinary) -> Option<Affine> {
         let lhs = self.lower(&b.left);
         let rhs = self.lower(&b.right);
         let (lhs, rhs) = (lhs?, rhs?);
@@ -341,7 +267,7 @@ impl Lowerer<'_> {
     }
 
     /// Resolves `base` or `base[index]`.
-    fn name(&mut self, base: &Expr, index: Option<&Expr>) -> Option<Lin> {
+    fn name(&mut self, base: &Expr, index: Option<&Expr>) -> Option<Affine> {
         let ident = match base {
             Expr::Path(p) if p.qself.is_none() => p.path.get_ident().cloned(),
             _ => None,
@@ -354,12 +280,12 @@ impl Lowerer<'_> {
         if index.is_none()
             && let Some((_, v)) = self.scope.loop_vars.iter().rev().find(|(n, _)| *n == name)
         {
-            return Some(Lin::constant(Poly::constant(Rational::integer(*v))));
+            return Some(Affine::constant(Poly::constant(Rational::integer(*v))));
         }
         let Some(entity) = self.scope.names.get(&name).copied() else {
-            let what = match self.place {
-                Place::Coefficient => format!("unknown parameter `{name}`"),
-                Place::Port | Place::Output => {
+            let what = match self.context {
+                Context::Coefficient => format!("unknown parameter `{name}`"),
+                Context::Port | Context::Output => {
                     format!("unknown name `{name}`: not a coordinate, parameter or input")
                 }
             };
@@ -372,13 +298,13 @@ impl Lowerer<'_> {
         Some(member(i))
     }
 
-    /// The names that may stand at this place: the candidates of a hint.
+    /// The names that may stand in this context: the candidates of a hint.
     fn names_allowed_here(&self) -> Vec<&str> {
-        let place = self.place;
+        let context = self.context;
         let entities = self.scope.names.iter().filter(move |(_, e)| match e {
             Entity::Param { .. } => true,
-            Entity::Coord { .. } | Entity::DispInput { .. } => place != Place::Coefficient,
-            Entity::ForceInput { .. } => place == Place::Output,
+            Entity::Coord { .. } | Entity::DispInput { .. } => context != Context::Coefficient,
+            Entity::ForceInput { .. } => context == Context::Output,
             Entity::Output | Entity::Label => false,
         });
         let loop_vars = self.scope.loop_vars.iter().map(|(n, _)| n.as_str());
@@ -386,35 +312,35 @@ impl Lowerer<'_> {
     }
 
     /// The family size of `entity` and the expression of its `i`-th member
-    /// (its only one for a scalar), if `entity` may stand at this place.
+    /// (its only one for a scalar), if `entity` may stand in this context.
     fn member_of(&mut self, entity: Entity, ident: &Ident) -> Option<(Option<usize>, Member)> {
-        let place = self.place;
+        let context = self.context;
         let resolved: (Option<usize>, Member) = match entity {
             Entity::Param { index: p, len } => (
                 len,
                 Box::new(move |i| {
-                    let element = len.map(|_| i);
-                    Lin::constant(Poly::symbol(Symbol { param: p, element }))
+                    let index = len.map(|_| i);
+                    Affine::constant(Poly::symbol(Symbol { param: p, index }))
                 }),
             ),
-            Entity::Coord { first, len } if place != Place::Coefficient => {
-                (len, Box::new(move |i| Lin::signal(Signal::Q(first + i))))
+            Entity::Coord { first, len } if context != Context::Coefficient => {
+                (len, Box::new(move |i| Affine::signal(Signal::Q(first + i))))
             }
-            Entity::DispInput { first, len } if place != Place::Coefficient => {
-                (len, Box::new(move |i| Lin::signal(Signal::W(first + i))))
+            Entity::DispInput { first, len } if context != Context::Coefficient => {
+                (len, Box::new(move |i| Affine::signal(Signal::W(first + i))))
             }
-            Entity::ForceInput { first, len } if place == Place::Output => {
-                (len, Box::new(move |i| Lin::signal(Signal::U(first + i))))
+            Entity::ForceInput { first, len } if context == Context::Output => {
+                (len, Box::new(move |i| Affine::signal(Signal::U(first + i))))
             }
-            Entity::ForceInput { .. } if place == Place::Port => {
+            Entity::ForceInput { .. } if context == Context::Port => {
                 self.err(ident, format!("`{ident}` is a force input; a port holds coordinates and displacement inputs, apply forces with `force({ident}) on ...`"));
                 return None;
             }
             other => {
-                let expected = match place {
-                    Place::Coefficient => "a parameter",
-                    Place::Port => "a coordinate or a displacement input",
-                    Place::Output => {
+                let expected = match context {
+                    Context::Coefficient => "a parameter",
+                    Context::Port => "a coordinate or a displacement input",
+                    Context::Output => {
                         "a coordinate, an input or a label inside `deflection(..)`/`force(..)`"
                     }
                 };
@@ -475,9 +401,9 @@ impl Lowerer<'_> {
         }
     }
 
-    fn call(&mut self, call: &syn::ExprCall) -> Option<Lin> {
+    fn call(&mut self, call: &syn::ExprCall) -> Option<Affine> {
         let func = plain_name(&call.func);
-        if self.place != Place::Output {
+        if self.context != Context::Output {
             self.err(call, "function calls are only allowed in outputs");
             return None;
         }
@@ -511,8 +437,8 @@ impl Lowerer<'_> {
         }
     }
 
-    fn differentiate(&mut self, arg: &Expr, lin: &Lin, func: &str) -> Option<Lin> {
-        let mut out = Lin::default();
+    fn differentiate(&mut self, arg: &Expr, lin: &Affine, func: &str) -> Option<Affine> {
+        let mut out = Affine::default();
         for (s, p) in &lin.signals {
             let d = match s {
                 Signal::Q(i) => Signal::V(*i),
@@ -542,7 +468,7 @@ impl Lowerer<'_> {
         Some(out)
     }
 
-    fn label(&mut self, arg: &Expr, func: &str) -> Option<Lin> {
+    fn label(&mut self, arg: &Expr, func: &str) -> Option<Affine> {
         let (base, index) = match arg {
             Expr::Index(ix) => (&*ix.expr, Some(&*ix.index)),
             other => (other, None),

@@ -4,7 +4,7 @@ use std::collections::{BTreeSet, HashMap};
 
 use super::Checker;
 use super::doc_text;
-use super::lower::{Entity, Place};
+use super::lower::{Context, Entity};
 use crate::model::{Declared, Output, Site};
 use crate::parse;
 
@@ -83,7 +83,7 @@ impl Checker {
         let name = match &o.index {
             Some(ix) => {
                 let i = self
-                    .lowerer(Place::Coefficient, format!("output `{}`", o.name))
+                    .lowerer(Context::Coefficient, format!("output `{}`", o.name))
                     .integer(ix)?;
                 format!("{}[{i}]", o.name)
             }
@@ -95,7 +95,7 @@ impl Checker {
                 .at(&o.name, format!("duplicate output `{name}`"));
             return None;
         }
-        let lin = self.lowerer(Place::Output, what.clone()).lower(&o.expr)?;
+        let lin = self.lowerer(Context::Output, what.clone()).lower(&o.expr)?;
         if !lin.constant.is_zero() {
             self.errors
                 .at(&o.expr, format!("{what}: constant term in an output"));

@@ -5,7 +5,8 @@
 use std::collections::BTreeSet;
 
 use super::Checker;
-use crate::model::{Output, Role, Signal, Var};
+use crate::linear::Signal;
+use crate::model::{Output, Role, Var};
 use crate::symbolic::Poly;
 
 /// Which declaration a variable comes from: one report per declaration, not per family member.
@@ -28,7 +29,7 @@ impl Checker {
             .map(|(i, _)| i)
             .collect();
         for e in &self.elements {
-            for s in e.port.keys() {
+            for s in e.deflection.keys() {
                 if let Signal::Q(i) = s {
                     if e.kind.connects() {
                         connected.insert(*i);
@@ -66,7 +67,7 @@ impl Checker {
         let mut used_w = BTreeSet::new();
         let mut used_u = BTreeSet::new();
         for e in &self.elements {
-            used_w.extend(e.port.keys().filter_map(|s| match s {
+            used_w.extend(e.deflection.keys().filter_map(|s| match s {
                 Signal::W(i) => Some(*i),
                 _ => None,
             }));
@@ -97,7 +98,7 @@ impl Checker {
         let ports = self
             .elements
             .iter()
-            .map(|e| &e.port)
+            .map(|e| &e.deflection)
             .chain(outputs.iter().map(|o| &o.expr));
         for p in ports.flat_map(|l| l.values()) {
             divisors.extend(

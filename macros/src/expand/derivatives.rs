@@ -12,7 +12,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::{Named, lit, names_const, poly, rational, symbol};
-use crate::derivatives::Partial;
+use crate::differentiate::Partial;
 use crate::model::Model;
 
 /// `PARAMETERS` and `parameter_index`, for every model.
@@ -217,7 +217,7 @@ pub fn trait_fns(model: &Model, partials: &[Partial], all: &[Named], fixed: bool
         .map(|(k, s)| {
             let kl = lit(k);
             let n = &model.param(s).name;
-            let field = match s.element {
+            let field = match s.index {
                 Some(i) => {
                     let i = lit(i);
                     quote!(next.#n[#i])

@@ -14,10 +14,11 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
-use crate::assemble::{Matrices, Sparse};
-use crate::derivatives::Partial;
+use crate::differentiate::Partial;
 use crate::doc;
-use crate::model::{Model, ParamValue, Role, Signal};
+use crate::linear::Signal;
+use crate::matrices::{Matrices, Sparse};
+use crate::model::{Model, ParamValue, Role};
 use crate::symbolic::{Poly, Rational, Symbol};
 
 mod derivatives;
@@ -42,7 +43,7 @@ fn rational(c: Rational) -> TokenStream {
 
 fn symbol(model: &Model, s: Symbol) -> TokenStream {
     let n = &model.param(s).name;
-    match s.element {
+    match s.index {
         Some(i) => {
             let i = Literal::usize_unsuffixed(i);
             quote!(self.#n[#i])
@@ -519,7 +520,7 @@ fn end_stops(model: &Model) -> TokenStream {
     let items = stops.iter().map(|stop| {
         let coefficient = |signal: Signal| {
             stop.element
-                .port
+                .deflection
                 .get(&signal)
                 .map_or_else(|| quote!(0.0f64), |p| poly(model, p))
         };
@@ -769,7 +770,7 @@ mod tests {
     /// The generated functions pair each matrix with its partials by position.
     #[test]
     fn named_matrices_follow_the_order_of_the_blocks() {
-        let mx = crate::assemble::Matrices::default();
+        let mx = crate::matrices::Matrices::default();
         let named = super::matrices(&mx);
         assert_eq!(named.len(), mx.blocks().len());
         for (n, b) in named.iter().zip(mx.blocks()) {
@@ -789,11 +790,11 @@ mod tests {
         };
         let k = Poly::symbol(Symbol {
             param: 0,
-            element: None,
+            index: None,
         });
         let l1 = Poly::symbol(Symbol {
             param: 1,
-            element: Some(1),
+            index: Some(1),
         });
         let half = Poly::constant(Rational::new(-1, 2).unwrap_or(Rational::ONE));
         let p = k.mul(&l1).and_then(|p| p.mul(&half)).unwrap_or_default();

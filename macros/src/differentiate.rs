@@ -9,11 +9,10 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::assemble::{Matrices, Sparse};
-use crate::check::lower::OVERFLOW;
 use crate::errors::Errors;
+use crate::matrices::{Matrices, Sparse};
 use crate::model::Model;
-use crate::symbolic::Symbol;
+use crate::symbolic::{OVERFLOW, Symbol};
 
 /// The partial derivatives of every block with respect to one symbol.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,8 +93,8 @@ mod tests {
         (model, partials)
     }
 
-    fn p(param: usize, element: Option<usize>) -> Poly {
-        Poly::symbol(Symbol { param, element })
+    fn p(param: usize, index: Option<usize>) -> Poly {
+        Poly::symbol(Symbol { param, index })
     }
 
     #[test]

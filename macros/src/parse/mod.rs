@@ -336,14 +336,14 @@ impl Parse for ForLoop {
 }
 
 /// ```text
-/// ElementDecl := Label? ElementKind `(` (Expr),* `)` Connection `;`
-/// Label       := Ident (`[` Expr `]`)? `:`
-/// ElementKind := `spring` | `damper` | `spring_damper` | `inerter` | `force` | `mass` | `endstop`
-/// Connection  := `between` Expr `,` Expr | `on` Expr | `at` Expr
+/// ElementDecl    := Label? ElementKeyword `(` (Expr),* `)` Connection `;`
+/// Label          := Ident (`[` Expr `]`)? `:`
+/// ElementKeyword := `spring` | `damper` | `spring_damper` | `inerter` | `force` | `mass` | `endstop`
+/// Connection     := `between` Expr `,` Expr | `on` Expr | `at` Expr
 /// ```
 pub struct ElementDecl {
     pub label: Option<Label>,
-    pub kind: ElementKind,
+    pub kind: ElementKeyword,
     pub kind_span: proc_macro2::Span,
     pub args: Vec<Expr>,
     pub args_span: proc_macro2::Span,
@@ -356,8 +356,10 @@ pub struct Label {
     pub index: Option<Expr>,
 }
 
+/// The element keyword as written, the end-stop's two forms told apart by
+/// their argument count; its meaning is `element::ElementKind`.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum ElementKind {
+pub enum ElementKeyword {
     Spring,
     Damper,
     SpringDamper,
@@ -370,16 +372,16 @@ pub enum ElementKind {
     EndStopAsymmetric,
 }
 
-impl ElementKind {
+impl ElementKeyword {
     pub fn keyword(self) -> &'static str {
         match self {
-            ElementKind::Spring => "spring",
-            ElementKind::Damper => "damper",
-            ElementKind::SpringDamper => "spring_damper",
-            ElementKind::Inerter => "inerter",
-            ElementKind::Force => "force",
-            ElementKind::Mass => "mass",
-            ElementKind::EndStop | ElementKind::EndStopAsymmetric => "endstop",
+            ElementKeyword::Spring => "spring",
+            ElementKeyword::Damper => "damper",
+            ElementKeyword::SpringDamper => "spring_damper",
+            ElementKeyword::Inerter => "inerter",
+            ElementKeyword::Force => "force",
+            ElementKeyword::Mass => "mass",
+            ElementKeyword::EndStop | ElementKeyword::EndStopAsymmetric => "endstop",
         }
     }
 }
@@ -418,16 +420,16 @@ fn parse_label(input: ParseStream) -> syn::Result<Option<Label>> {
     Ok(Some(Label { name, index }))
 }
 
-fn parse_kind(input: ParseStream) -> syn::Result<(ElementKind, proc_macro2::Span)> {
+fn parse_kind(input: ParseStream) -> syn::Result<(ElementKeyword, proc_macro2::Span)> {
     let span = input.span();
     let kind = one_of!(input, {
-        kw::spring_damper => |_| ElementKind::SpringDamper,
-        kw::spring => |_| ElementKind::Spring,
-        kw::damper => |_| ElementKind::Damper,
-        kw::inerter => |_| ElementKind::Inerter,
-        kw::force => |_| ElementKind::Force,
-        kw::mass => |_| ElementKind::Mass,
-        kw::endstop => |_| ElementKind::EndStop,
+        kw::spring_damper => |_| ElementKeyword::SpringDamper,
+        kw::spring => |_| ElementKeyword::Spring,
+        kw::damper => |_| ElementKeyword::Damper,
+        kw::inerter => |_| ElementKeyword::Inerter,
+        kw::force => |_| ElementKeyword::Force,
+        kw::mass => |_| ElementKeyword::Mass,
+        kw::endstop => |_| ElementKeyword::EndStop,
     })?;
     Ok((kind, span))
 }
@@ -442,7 +444,7 @@ impl Parse for ElementDecl {
         // `endstop` takes one clearance or two (lower, upper); beyond three
         // arguments a wrong count is reported against the two-clearance form
         let kind = match kind {
-            ElementKind::EndStop if args.len() >= 4 => ElementKind::EndStopAsymmetric,
+            ElementKeyword::EndStop if args.len() >= 4 => ElementKeyword::EndStopAsymmetric,
             other => other,
         };
         let connection = input.parse()?;
@@ -524,7 +526,7 @@ impl Parse for OutputDecl {
 
 #[cfg(test)]
 mod tests {
-    use super::{Connection, ElementItem, ElementKind, Input, Section};
+    use super::{Connection, ElementItem, ElementKeyword, Input, Section};
     use syn::parse_quote;
 
     #[test]
@@ -572,7 +574,7 @@ mod tests {
         let ElementItem::Element(pm) = &items[2] else {
             panic!()
         };
-        assert_eq!(pm.kind, ElementKind::Mass);
+        assert_eq!(pm.kind, ElementKeyword::Mass);
     }
 
     #[test]

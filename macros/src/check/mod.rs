@@ -19,7 +19,7 @@ use crate::errors::Errors;
 use crate::model::{Constraint, Declared, Element, Model, Output, Param, ParamValue, Role, Var};
 use crate::parse::{self, DofKind, ElementItem, InputKind, ModelDecl, Section};
 use crate::symbolic::{Poly, Symbol};
-use lower::{Entity, Lowerer, Place, Scope};
+use lower::{Context, Entity, Lowerer, Scope};
 
 /// Upper bound on family sizes and on the iterations of one loop, to keep expansion bounded.
 const MAX_MEMBERS: i64 = 100_000;
@@ -181,10 +181,10 @@ impl Checker {
             .collect()
     }
 
-    fn lowerer(&mut self, place: Place, what: String) -> Lowerer<'_> {
+    fn lowerer(&mut self, context: Context, what: String) -> Lowerer<'_> {
         Lowerer {
             scope: &self.scope,
-            place,
+            context,
             what,
             errors: &mut self.errors,
         }
@@ -345,7 +345,7 @@ impl Checker {
             return Some(None);
         };
         let what = format!("family `{name}`");
-        let n = self.lowerer(Place::Coefficient, what).integer(size)?;
+        let n = self.lowerer(Context::Coefficient, what).integer(size)?;
         if !(1..=MAX_MEMBERS).contains(&n) {
             self.errors.at(
                 size,
@@ -390,7 +390,7 @@ impl Checker {
                     .map(|i| {
                         Some(Poly::symbol(Symbol {
                             param: index,
-                            element: Some(i),
+                            index: Some(i),
                         }))
                     })
                     .collect();
@@ -408,7 +408,7 @@ impl Checker {
     /// Whether every coefficient of `lin` is finite at the defaults (a
     /// divisor whose default is zero is not); true when the defaults did not
     /// all parse, which is reported on its own.
-    fn finite_at_defaults(&self, lin: &crate::model::Linear) -> bool {
+    fn finite_at_defaults(&self, lin: &crate::linear::Linear) -> bool {
         let params = &self.params;
         !self.defaults_ok
             || lin
@@ -421,7 +421,7 @@ impl Checker {
     /// defaults that is not positive (`m1 - m2` with `m1 < m2`). A sum is
     /// kept for `validate()`, since the signs of its parameters do not fix its own.
     fn coefficient(&mut self, e: &Expr, what: String) -> Option<Poly> {
-        let lin = self.lowerer(Place::Coefficient, what.clone()).lower(e)?;
+        let lin = self.lowerer(Context::Coefficient, what.clone()).lower(e)?;
         let poly = lin.constant;
         let negative = match poly.as_term() {
             Some((_, c)) => c.is_negative(),
