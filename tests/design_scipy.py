@@ -30,12 +30,15 @@ or bound) and the times:
 Run: python3 tests/design_scipy.py
 """
 
-import json
 import os
+import sys
 import time
 
 import numpy as np
 from scipy.optimize import minimize
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+from fixture_json import write_fixture  # noqa: E402  (the workspace's scripts/)
 
 PARAMS = dict(
     mb=3000.0, jb=4000.0, a=1.3, b=1.6, e=1.0, mwf=200.0, mwr=250.0,
@@ -292,10 +295,7 @@ def main():
         nodes=len(ride.f),
         **times,
     )
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures", "design_scipy.json")
-    with open(path, "w") as fh:
-        json.dump(out, fh, indent=2)
-        fh.write("\n")
+    path = write_fixture(__file__, "fixtures/design_scipy.json", out)
     print("wrote", path)
 
 

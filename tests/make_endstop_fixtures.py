@@ -19,13 +19,16 @@ displacement at every sample and the events.
 
 Run:  python3 tests/make_endstop_fixtures.py
 """
-import json
 import os
+import sys
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from paper_reference import COORDS, TABLE, vehicle
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+from fixture_json import write_fixture  # noqa: E402  (the workspace's scripts/)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -138,6 +141,5 @@ travel = g @ xs[:n]
 print(f"{len(events)} events; peak travel {np.abs(travel).max():.4f} m")
 for e in events:
     print(e)
-with open(os.path.join(HERE, "fixtures", "endstop_vehicle.json"), "w") as fh:
-    json.dump({"ts": ts, "inputs": w.tolist(), "travel": travel.tolist(),
-               "head": xs[0].tolist(), "events": events}, fh)
+write_fixture(__file__, "fixtures/endstop_vehicle.json", {"ts": ts, "inputs": w.tolist(), "travel": travel.tolist(),
+                                                         "head": xs[0].tolist(), "events": events})

@@ -13,13 +13,16 @@ indexed [output][input][frequency].
 Run:  python -m venv .venv && .venv/bin/pip install numpy scipy control
       .venv/bin/python tests/make_freq_fixtures.py
 """
-import json
 import os
+import sys
 
 import control as ct
 import numpy as np
 
 from paper_reference import TABLE, vehicle
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+from fixture_json import write_fixture  # noqa: E402  (the workspace's scripts/)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -83,6 +86,4 @@ def case(name, mats, outputs, inputs):
 
 if __name__ == "__main__":
     cases = [case(*vehicle_case()), case(*seat_case())]
-    with open(os.path.join(HERE, "fixtures", "freq_seed_models.json"), "w") as f:
-        json.dump({"python_control": ct.__version__, "cases": cases}, f, indent=0)
-        f.write("\n")
+    write_fixture(__file__, "fixtures/freq_seed_models.json", {"cases": cases})

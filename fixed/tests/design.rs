@@ -130,7 +130,7 @@ fn dlqr_matches_the_runtime_dlqr_on_the_darex_cases_that_fit() {
     // the DAREX collection (Benner, Laub, Mehrmann) cases with R > 0 and no
     // cross term; the gain from the reference solution X (50 digits) as well
     let fx = fixture("ctrl_dare.json");
-    let cases = fx.as_array().expect("cases");
+    let cases = fx["cases"].as_array().expect("cases");
     let mut report = Vec::new();
     let mut failures = Vec::new();
     for case in cases {

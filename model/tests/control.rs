@@ -231,7 +231,10 @@ fn place_gives_the_companion_form_gain() -> Result<(), Error> {
 
 #[test]
 fn dlqr_matches_python_control() -> Result<(), Error> {
-    for case in fixture("ctrl_dlqr.json").as_array().expect("cases") {
+    for case in fixture("ctrl_dlqr.json")["cases"]
+        .as_array()
+        .expect("cases")
+    {
         let name = case["name"].as_str().expect("name");
         let common::LqProblem { a, b, q, r, s } = common::lq_problem(case);
         let lqr = dlqr_cross(&a, &b, &q, &r, &s)?;

@@ -90,7 +90,8 @@ fn bound(scipy: f64) -> f64 {
 #[test]
 fn darex_collection_matches_scipy() -> Result<(), Error> {
     let cases: Vec<Value> =
-        serde_json::from_value(common::fixture("ctrl_dare.json")).expect("a list of cases");
+        serde_json::from_value(common::fixture("ctrl_dare.json")["cases"].clone())
+            .expect("a list of cases");
     assert!(cases.len() >= 19);
     for case in &cases {
         let name = case["name"].as_str().expect("name");
@@ -144,7 +145,8 @@ fn darex_hard_cases_flagged_in_the_fixture_are_present() {
     // singular R (darex03, darex04), indefinite Q (darex04), a pole near the
     // unit circle (darex14, pole_0_99999) and n = 100 (darex15, random100)
     let cases: Vec<Value> =
-        serde_json::from_value(common::fixture("ctrl_dare.json")).expect("a list of cases");
+        serde_json::from_value(common::fixture("ctrl_dare.json")["cases"].clone())
+            .expect("a list of cases");
     let find = |n: &str| {
         cases
             .iter()
@@ -162,7 +164,8 @@ fn darex_hard_cases_flagged_in_the_fixture_are_present() {
 #[test]
 fn pole_at_0_99999_is_kept_and_found() -> Result<(), Error> {
     let cases: Vec<Value> =
-        serde_json::from_value(common::fixture("ctrl_dare.json")).expect("a list of cases");
+        serde_json::from_value(common::fixture("ctrl_dare.json")["cases"].clone())
+            .expect("a list of cases");
     let case = cases
         .iter()
         .find(|c| c["name"] == "pole_0_99999")
@@ -379,7 +382,7 @@ fn unweighted_unstable_modes_are_stabilized_as_scipy_does() -> Result<(), Error>
     // a controllable unstable mode has a stabilizing solution whatever Q
     // weights; doubling from H0 = Q = 0 stays at the non-stabilizing X = 0
     let cases = common::fixture("dare_unweighted.json");
-    for case in cases.as_array().expect("a list of cases") {
+    for case in cases["cases"].as_array().expect("a list of cases") {
         let name = case["name"].as_str().expect("a name");
         let [a, b, q, r, x, k] = ["a", "b", "q", "r", "x", "k"].map(|key| matrix(&case[key]));
         let sol = Dare::default().solve(&a, &b, &q, &r)?;
