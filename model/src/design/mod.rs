@@ -1,8 +1,8 @@
 //! Design optimisation over named parameters of any generated model.
 //!
 //! A [`Problem`] takes a model by value, the parameters to vary with their
-//! bounds, one objective and any number of constraints ([`Criterion`]s,
-//! [`RideRms`] the first), and [`solve`](Problem::solve)s for the
+//! bounds, one objective and any number of constraints ([`Criterion`]s:
+//! [`RideRms`], [`StaticDeflection`], [`PeakOutput`]), and [`solve`](Problem::solve)s for the
 //! constrained optimum with exact gradients.
 //!
 //! # The problem
@@ -101,11 +101,13 @@ mod criterion;
 pub mod doc_support;
 mod peak;
 mod sqp;
+mod static_load;
 
 use std::fmt;
 
 pub use criterion::{Criterion, Evaluation, RIDE_TOLERANCE, RideRms};
 pub use peak::{PEAK_STEP, PeakOutput};
+pub use static_load::{STANDARD_GRAVITY, StaticDeflection};
 
 use crate::sensitivity::SpectralRule;
 use crate::{Error, Result, SecondOrderModel};
@@ -1281,6 +1283,32 @@ impl<M> Optimum<M> {
     /// ```
     pub fn active_constraints(&self) -> impl Iterator<Item = &ConstraintState> {
         self.constraints.iter().filter(|c| c.active)
+    }
+
+    /// What decides the optimum, in words: each active bound (`"k on its
+    /// lower bound"`) and each active constraint (its name), in the order
+    /// given; empty for an interior optimum (decided by the objective
+    /// alone). A design on a bound is one the bound chose: moving the bound
+    /// moves the optimum (by the multiplier's rate).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// # let optimum = lumped_model::design::doc_support::solved()?;
+    /// assert_eq!(optimum.decided_by(), ["k on its lower bound", "ride_rms(travel)"]);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
+    pub fn decided_by(&self) -> Vec<String> {
+        let bounds = self.active_bounds().map(|b| {
+            let side = match b.active {
+                Some(Side::Upper) => "upper",
+                _ => "lower",
+            };
+            format!("{} on its {side} bound", b.parameter)
+        });
+        bounds
+            .chain(self.active_constraints().map(|c| c.name.clone()))
+            .collect()
     }
 
     /// SQP iterations (over every solve).

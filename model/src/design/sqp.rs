@@ -54,6 +54,8 @@ pub(crate) struct Settings {
 const MAX_RHO: f64 = 1e8;
 /// Violation a converged point may keep (scaled units).
 const FEASIBLE: f64 = 1e-9;
+/// The largest step (in `ln p`, a relative change) taken as no step: rounding.
+const STEP_FLOOR: f64 = 1e-13;
 
 /// `min ½ z'Hz + q'z  s.t.  G z <= h` by a Mehrotra predictor-corrector
 /// interior-point method; `None` when it does not converge. Returns `z`
@@ -391,6 +393,22 @@ pub(crate) fn solve(
             })
             .collect();
         let s = DVector::from_vec(s);
+        // a step below working precision in ln p: the line search accepts
+        // rounding noise and would repeat it until MAX_ITERATIONS (on the
+        // 9-DoF seat problem at 40 km/h, 200 iterations of ~24 evaluations
+        // with the residual at 1.2e-9)
+        if s.amax() <= STEP_FLOOR {
+            let r = kkt(&next, &step.lambda, &step.bounds, lower, upper);
+            return Ok(finish(
+                next,
+                step.lambda,
+                step.bounds,
+                r,
+                iteration + 1,
+                evaluations,
+                Status::Stalled,
+            ));
+        }
         let mut y = DVector::from_vec(y);
         let sy = s.dot(&y);
         if first && sy > 0.0 {
