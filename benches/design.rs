@@ -2,13 +2,10 @@
 //! tests/design_scipy.py (7-DoF truck, ks, cs, cc, travel <= 8 mm, class D
 //! at 12 m/s; scipy SLSQP's CPU times are in tests/fixtures/design_scipy.json)
 //! and the seat of examples/comfort/seat.rs (9-DoF vehicle-crew, k5 and c5,
-//! travel <= 16.7 mm, class C at 40 km/h, the physical reading of Table 3),
-//! whose augmented-Lagrangian optimisation `refine.rs` benches.
+//! travel <= 16.7 mm, class C at 40 km/h, the physical reading of Table 3;
+//! reference optimum k5 5000 N/m on its bound, c5 302.37 N s/m).
 //!
 //! `cargo bench -p lumped-benches --bench design`
-
-#[path = "../examples/comfort/seat.rs"]
-mod seat;
 
 use std::hint::black_box;
 
@@ -17,7 +14,9 @@ use lumped::comfort::Weighting;
 use lumped::design::{Problem, RideRms};
 use lumped::models::VehicleCrew;
 use lumped::road::{Iso8608, RoadInput};
-use seat::{PAPER_SPEED, SeatLimits, SeatModel, SeatProblem, optimise, vehicle_road};
+
+/// The paper's 40 km/h (m/s).
+const PAPER_SPEED: f64 = 40.0 / 3.6;
 
 lumped::model! {
     /// A truck in pitch and bounce, with a cab on mounts, a seat and a driver.
@@ -61,20 +60,20 @@ fn crew(model: &VehicleCrew, road: &RoadInput) -> lumped::Result<(f64, f64, f64)
         .vary("k5", 5.0e3, 2.0e5)
         .vary("c5", 50.0, 2.0e4)
         .minimise(RideRms::new(road, "head_acc").weighted(Weighting::Wk))
-        .subject_to(RideRms::new(road, "seat_travel").at_most(SeatLimits::default().travel_rms))
+        .subject_to(RideRms::new(road, "seat_travel").at_most(0.05 / 3.0))
         .solve()?;
     Ok((o.value("k5")?, o.value("c5")?, o.objective()))
 }
 
 fn bench(c: &mut Criterion) {
     let model = VehicleCrew::DEFAULT.with_suspension_values_swapped();
-    let road = vehicle_road(&model, Iso8608::C, PAPER_SPEED);
-    let problem = SeatProblem::new(&model, &road, &SeatLimits::default()).expect("valid problem");
-    let old = optimise(&problem, model.seat()).expect("converges");
+    let road = RoadInput::iso8608(Iso8608::C, PAPER_SPEED)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2);
     let new = crew(&model, &road).expect("converges");
     println!(
-        "crew seat: design k5 {:.6} c5 {:.6} a_w {:.9}; augmented Lagrangian k5 {:.6} c5 {:.6} a_w {:.9}",
-        new.0, new.1, new.2, old.after.seat[0], old.after.seat[1], old.after.head_aw
+        "crew seat: k5 {:.6} c5 {:.6} a_w {:.9} (reference 5000, 302.37, 0.4101)",
+        new.0, new.1, new.2
     );
     let mut group = c.benchmark_group("design");
     group.sample_size(20);

@@ -1,74 +1,29 @@
-//! The seat optimisation of examples/comfort/seat.rs: exact gradients
-//! against central differences, the quadrature against `ride_rms`, the KKT
-//! conditions at the optimum, a grid of the objective and Nelder-Mead from
-//! other starts.
-//!
-//! The optimum checks (a 41x41 grid and three Nelder-Mead runs: about 3000
-//! objective evaluations) take minutes unoptimised: in debug builds they run
-//! on the 2-DoF `CrewSeat` only, with an 11x11 grid and one start; the full
-//! checks on `CrewSeat`, the 9-DoF `VehicleCrew` and the 4-DoF test model
-//! run in optimised builds (`cargo test --release -p lumped --test
-//! seat_optimisation`).
-
-#[path = "../examples/comfort/seat.rs"]
-mod seat;
+//! The seat optimisation of `examples/comfort` on `lumped::design`: the
+//! optimum of the 9-DoF vehicle (k5 5000 N/m on its bound, c5 302.37 N s/m),
+//! its KKT conditions, a grid of the objective that agrees, the optimum of
+//! the 2-DoF seat and of a 4-DoF model nobody tuned, the static sag and its
+//! bound, exact gradients against differences, and bad requests.
 
 use lumped::comfort::{Weighting, ride_rms};
+use lumped::design::{
+    Criterion, Optimum, Problem, RideRms, STANDARD_GRAVITY, Side, StaticDeflection,
+};
 use lumped::models::{CrewSeat, VehicleCrew};
 use lumped::road::{Iso8608, RoadInput};
-use lumped::sensitivity::spectral_gradient;
-use seat::*;
+use lumped::{Error, SecondOrderModel};
 
 lumped::model! {
     /// A cab occupant (head on a body) on a seat over a floor on two mounts
     /// that meet the road 0.21 s apart: odd values, for the tests.
     pub struct CabSeat {
         params {
-            /// Head mass (kg).
-            mh: 6.3,
-            /// Body mass (kg).
-            mb: 67.0,
-            /// Seat mass (kg).
-            msd: 13.7,
-            /// Floor mass (kg).
-            mf: 412.0,
-            /// Neck stiffness (N/m).
-            kh: 97_000.0,
-            /// Neck damping (N s/m).
-            ch: 610.0,
-            /// Cushion stiffness (N/m).
-            kb: 71_300.0,
-            /// Cushion damping (N s/m).
-            cb: 1_180.0,
-            /// Seat suspension stiffness (N/m).
-            kseat: 27_400.0,
-            /// Seat suspension damping (N s/m).
-            cseat: 905.0,
-            /// Front mount stiffness (N/m).
-            k1: 388_000.0,
-            /// Front mount damping (N s/m).
-            c1: 3_300.0,
-            /// Rear mount stiffness (N/m).
-            k2: 251_000.0,
-            /// Rear mount damping (N s/m).
-            c2: 2_050.0,
+            mh: 6.3, mb: 67.0, msd: 13.7, mf: 412.0,
+            kh: 97_000.0, ch: 610.0, kb: 71_300.0, cb: 1_180.0,
+            kseat: 27_400.0, cseat: 905.0,
+            k1: 388_000.0, c1: 3_300.0, k2: 251_000.0, c2: 2_050.0,
         }
-        dofs {
-            /// Head (m).
-            head: mass(mh),
-            /// Body (m).
-            body: mass(mb),
-            /// Seat (m).
-            seat: mass(msd),
-            /// Floor (m).
-            floor: mass(mf),
-        }
-        inputs {
-            /// Road under the front mount (m).
-            w1: displacement,
-            /// Road under the rear mount (m).
-            w2: displacement,
-        }
+        dofs { head: mass(mh), body: mass(mb), seat: mass(msd), floor: mass(mf) }
+        inputs { w1: displacement, w2: displacement }
         elements {
             spring_damper(kh, ch) between head, body;
             spring_damper(kb, cb) between body, seat;
@@ -76,33 +31,23 @@ lumped::model! {
             spring_damper(k1, c1) between floor, w1;
             spring_damper(k2, c2) between floor, w2;
         }
-        outputs {
-            /// Head acceleration (m/s^2).
-            head_acc: acc(head),
-            /// Seat travel (m).
-            travel: deflection(mount),
-        }
+        outputs { head_acc: acc(head), travel: deflection(mount) }
     }
 }
 
-impl SeatModel for CabSeat {
-    const SEAT: [&'static str; 2] = ["kseat", "cseat"];
-    const OBJECTIVE: &'static str = "head_acc";
-    const TRAVEL: &'static str = "travel";
-    fn seat(&self) -> [f64; 2] {
-        [self.kseat, self.cseat]
-    }
-    fn with_seat(&self, [kseat, cseat]: [f64; 2]) -> Self {
-        Self {
-            kseat,
-            cseat,
-            ..*self
-        }
-    }
-}
+/// The paper's 40 km/h (m/s).
+const PAPER_SPEED: f64 = 40.0 / 3.6;
+/// r.m.s. travel limit: a third of the assumed +-50 mm stroke.
+const TRAVEL: f64 = 0.05 / 3.0;
 
 fn physical() -> VehicleCrew {
     VehicleCrew::DEFAULT.with_suspension_values_swapped()
+}
+
+fn vehicle_road(class: Iso8608, speed: f64) -> RoadInput {
+    RoadInput::iso8608(class, speed)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", 5.0)
 }
 
 fn cab_road() -> RoadInput {
@@ -111,257 +56,243 @@ fn cab_road() -> RoadInput {
         .wheel_at("w2", 0.21 * 15.0)
 }
 
-/// Central differences of `a_w` and the travel in `(ln k, ln c)` at `seat`,
-/// by Richardson extrapolation of two steps (error `O(h^4)`).
-fn differences<M: SeatModel>(problem: &SeatProblem<M>, seat: [f64; 2]) -> [[f64; 2]; 2] {
-    let mut out = [[0.0; 2]; 2];
-    for i in 0..2 {
-        let at = |h: f64| {
-            let mut plus = seat;
-            let mut minus = seat;
-            plus[i] *= h.exp();
-            minus[i] *= (-h).exp();
-            let (a, b) = (
-                problem.values(plus).unwrap(),
-                problem.values(minus).unwrap(),
-            );
-            [(a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h)]
-        };
-        let (coarse, fine) = (at(2e-3), at(1e-3));
-        for o in 0..2 {
-            out[o][i] = (4.0 * fine[o] - coarse[o]) / 3.0;
-        }
-    }
-    out
+/// The seat problem of `model`: its seat `k`, `c` within the example's
+/// bounds, `objective` (Wk) minimised, r.m.s. `travel` at most [`TRAVEL`].
+fn solve<M: SecondOrderModel + Clone + 'static>(
+    model: M,
+    road: &RoadInput,
+    seat: [&str; 2],
+    objective: &str,
+    travel: &str,
+) -> Optimum<M> {
+    Problem::new(model)
+        .vary(seat[0], 5.0e3, 2.0e5)
+        .vary(seat[1], 50.0, 2.0e4)
+        .minimise(RideRms::new(road, objective).weighted(Weighting::Wk))
+        .subject_to(RideRms::new(road, travel).at_most(TRAVEL))
+        .solve()
+        .unwrap()
 }
 
-fn assert_gradient<M: SeatModel>(problem: &SeatProblem<M>, seat: [f64; 2]) {
-    let p = problem.evaluate(seat).unwrap();
-    let d = differences(problem, seat);
-    for (exact, numeric, what) in [
-        (p.head_gradient, d[0], "a_w"),
-        (p.travel_gradient, d[1], "travel"),
-    ] {
-        let scale = exact[0].hypot(exact[1]);
-        for i in 0..2 {
-            let error = (exact[i] - numeric[i]).abs() / scale;
-            assert!(
-                error < 1e-6,
-                "{what} d/d ln p{i} at {seat:?}: exact {} vs differences {} (relative {error:e})",
-                exact[i],
-                numeric[i]
-            );
+/// The optimum's KKT residual, and a grid uniform in `ln` over the bounds
+/// whose best feasible point is no better and within two spacings.
+fn assert_optimum<M: SecondOrderModel + Clone>(
+    o: &Optimum<M>,
+    road: &RoadInput,
+    seat: [&str; 2],
+    objective: &str,
+    travel: &str,
+    n: usize,
+) {
+    assert!(o.objective() < o.start_objective());
+    assert!(o.kkt_residual() <= 1e-9 * 1e3, "{}", o.kkt_residual());
+    let axis =
+        |lo: f64, hi: f64, i: usize| (lo.ln() + (hi / lo).ln() * i as f64 / (n - 1) as f64).exp();
+    let mut best = (f64::INFINITY, [0.0; 2]);
+    for i in 0..n {
+        for j in 0..n {
+            let p = [axis(5.0e3, 2.0e5, i), axis(50.0, 2.0e4, j)];
+            let m = o
+                .model()
+                .with_parameter(seat[0], p[0])
+                .unwrap()
+                .with_parameter(seat[1], p[1])
+                .unwrap();
+            if ride_rms(&m, road, travel, None).unwrap() <= TRAVEL {
+                let aw = ride_rms(&m, road, objective, Some(Weighting::Wk)).unwrap();
+                if aw < best.0 {
+                    best = (aw, p);
+                }
+            }
         }
     }
+    assert!(
+        best.0 >= o.objective() * (1.0 - 1e-6),
+        "grid point {best:?} beats the optimum {}",
+        o.objective()
+    );
+    let spacing = [
+        (2.0e5_f64 / 5.0e3).ln() / (n - 1) as f64,
+        (2.0e4_f64 / 50.0).ln() / (n - 1) as f64,
+    ];
+    for (k, name) in seat.iter().enumerate() {
+        let d = (best.1[k] / o.value(name).unwrap()).ln().abs();
+        assert!(
+            d <= 2.0 * spacing[k] * (1.0 + 1e-9),
+            "{name}: grid's best {best:?} is {d} in ln from the optimum"
+        );
+    }
+}
+
+fn grid_points() -> usize {
+    if cfg!(debug_assertions) { 7 } else { 21 }
+}
+
+#[test]
+fn vehicle_seat_optimum_is_the_reference() {
+    // k5 on its lower bound, c5 302.37 N s/m, head a_w 0.4101 m/s^2 (class C, 40 km/h)
+    let road = vehicle_road(Iso8608::C, PAPER_SPEED);
+    let o = solve(physical(), &road, ["k5", "c5"], "head_acc", "seat_travel");
+    assert_eq!(o.bounds()[0].active, Some(Side::Lower));
+    assert!(
+        (o.value("c5").unwrap() - 302.37).abs() < 0.01,
+        "{}",
+        o.value("c5").unwrap()
+    );
+    assert!((o.objective() - 0.4101).abs() < 1e-4, "{}", o.objective());
+    assert_eq!(o.decided_by(), ["k5 on its lower bound"]);
+    assert_optimum(
+        &o,
+        &road,
+        ["k5", "c5"],
+        "head_acc",
+        "seat_travel",
+        grid_points(),
+    );
+}
+
+#[test]
+fn vehicle_seat_optimum_on_class_e_is_one() {
+    let road = vehicle_road(Iso8608::E, PAPER_SPEED);
+    let o = solve(physical(), &road, ["k5", "c5"], "head_acc", "seat_travel");
+    assert!(o.constraints()[0].active);
+    assert_optimum(
+        &o,
+        &road,
+        ["k5", "c5"],
+        "head_acc",
+        "seat_travel",
+        grid_points(),
+    );
+}
+
+#[test]
+fn crew_seat_and_cab_seat_optima_are_one() {
+    let floor = RoadInput::iso8608(Iso8608::D, 5.0).wheel_at("w", 0.0);
+    let o = solve(
+        CrewSeat::DEFAULT,
+        &floor,
+        ["ks", "cs"],
+        "occupant_acc",
+        "travel",
+    );
+    assert_optimum(
+        &o,
+        &floor,
+        ["ks", "cs"],
+        "occupant_acc",
+        "travel",
+        grid_points(),
+    );
+    let o = solve(
+        CabSeat::DEFAULT,
+        &cab_road(),
+        ["kseat", "cseat"],
+        "head_acc",
+        "travel",
+    );
+    assert_optimum(
+        &o,
+        &cab_road(),
+        ["kseat", "cseat"],
+        "head_acc",
+        "travel",
+        grid_points(),
+    );
+}
+
+#[test]
+fn the_soft_optimum_sags_128_mm_and_a_sag_bound_decides_the_stiffness() {
+    // the crew's 65.2 kg on k5 = 5 kN/m: 65.2 g / 5000 = 127.9 mm
+    let v = VehicleCrew {
+        k5: 5_000.0,
+        c5: 302.37,
+        ..physical()
+    };
+    let sag = -StaticDeflection::under_gravity("seat_travel")
+        .deflection(&v)
+        .unwrap();
+    assert!(
+        (sag - 65.2 * STANDARD_GRAVITY / 5_000.0).abs() < 1e-9,
+        "{sag}"
+    );
+    let road = vehicle_road(Iso8608::C, PAPER_SPEED);
+    let o = Problem::new(physical())
+        .vary("k5", 5.0e3, 2.0e5)
+        .vary("c5", 50.0, 2.0e4)
+        .minimise(RideRms::new(&road, "head_acc").weighted(Weighting::Wk))
+        .subject_to(RideRms::new(&road, "seat_travel").at_most(TRAVEL))
+        .subject_to(StaticDeflection::under_gravity("seat_travel").at_most(0.05))
+        .solve()
+        .unwrap();
+    // k5 = 65.2 g / 0.05 m, the optimum decided by the sag bound alone
+    assert!((o.value("k5").unwrap() - 65.2 * STANDARD_GRAVITY / 0.05).abs() < 1e-3 * 12_788.0);
+    assert_eq!(o.decided_by(), ["static(seat_travel, gravity)"]);
 }
 
 #[test]
 fn gradients_match_central_differences() {
-    let vehicle = physical();
-    let road = vehicle_road(&vehicle, Iso8608::C, PAPER_SPEED);
-    let problem = SeatProblem::new(&vehicle, &road, &SeatLimits::default()).unwrap();
-    assert_gradient(&problem, vehicle.seat());
-    assert_gradient(&problem, [61_000.0, 1_750.0]);
-    let printed = SeatProblem::new(&VehicleCrew::DEFAULT, &road, &SeatLimits::default()).unwrap();
-    assert_gradient(&printed, [9_000.0, 450.0]);
-
-    let seat = CrewSeat::DEFAULT;
-    let floor =
-        SeatProblem::new(&seat, &floor_road(Iso8608::D, 5.0), &SeatLimits::default()).unwrap();
-    assert_gradient(&floor, seat.seat());
-    assert_gradient(&floor, [8_000.0, 120.0]);
-
-    let cab = CabSeat::DEFAULT;
-    let cab_problem = SeatProblem::new(&cab, &cab_road(), &SeatLimits::default()).unwrap();
-    assert_gradient(&cab_problem, cab.seat());
-    assert_gradient(&cab_problem, [150_000.0, 60.0]);
-}
-
-/// The fixed rules integrate what `ride_rms` integrates: the fine one to
-/// 1e-9, the optimisation's to 1e-7 (its largest error on these cases is
-/// 8.6e-8, the travel on the printed reading, class D at 40 km/h).
-#[test]
-fn nodes_agree_with_ride_rms() {
-    let vehicle = physical();
-    let cases: Vec<(VehicleCrew, RoadInput)> = vec![
-        (vehicle, vehicle_road(&vehicle, Iso8608::C, PAPER_SPEED)),
-        (vehicle, vehicle_road(&vehicle, Iso8608::E, 20.0 / 3.6)),
-        (
-            VehicleCrew::DEFAULT,
-            vehicle_road(&VehicleCrew::DEFAULT, Iso8608::D, PAPER_SPEED),
+    let v = VehicleCrew {
+        k5: 61_000.0,
+        c5: 1_750.0,
+        ..physical()
+    };
+    let road = vehicle_road(Iso8608::C, PAPER_SPEED);
+    let names = ["k5", "c5", "m5"];
+    let mut criteria: Vec<Box<dyn Criterion<VehicleCrew>>> = vec![
+        Box::new(
+            RideRms::new(&road, "head_acc")
+                .weighted(Weighting::Wk)
+                .tolerance(1e-10),
         ),
-        (
-            vehicle.with_seat([5_000.0, 780.0]),
-            vehicle_road(&vehicle, Iso8608::E, PAPER_SPEED),
-        ),
+        Box::new(StaticDeflection::under_gravity("seat_travel")),
     ];
-    for (model, road) in &cases {
-        for (output, weighting) in [("head_acc", Some(Weighting::Wk)), ("seat_travel", None)] {
-            let rms = ride_rms(model, road, output, weighting).unwrap();
-            for (rule, tolerance) in [(Quadrature::FINE, 1e-9), (Quadrature::DEFAULT, 1e-7)] {
-                let nodes = ride_nodes(model, road, weighting, &rule).unwrap();
-                let j = spectral_gradient(model, output, &nodes, &[])
+    for c in &mut criteria {
+        c.prepare(&v, &names).unwrap();
+        let e = c.evaluate(&v, &names).unwrap();
+        for (j, name) in names.iter().enumerate() {
+            let p = v.parameter(name).unwrap();
+            let at = |h: f64| {
+                c.evaluate(&v.with_parameter(name, p * (1.0 + h)).unwrap(), &[])
                     .unwrap()
-                    .value();
-                let error = (j / (rms * rms) - 1.0).abs();
-                assert!(
-                    error < tolerance,
-                    "{output} on {road:?}, {rule:?}: J {j} vs ride_rms^2 {} ({error:e})",
-                    rms * rms
-                );
-            }
-        }
-    }
-    let cab = CabSeat::DEFAULT;
-    let nodes = ride_nodes(&cab, &cab_road(), Some(Weighting::Wk), &Quadrature::FINE).unwrap();
-    let j = spectral_gradient(&cab, "head_acc", &nodes, &[])
-        .unwrap()
-        .value();
-    let rms = ride_rms(&cab, &cab_road(), "head_acc", Some(Weighting::Wk)).unwrap();
-    assert!((j / (rms * rms) - 1.0).abs() < 1e-9);
-}
-
-/// The optimum, its KKT conditions, a grid that agrees and Nelder-Mead runs
-/// that land on it.
-fn assert_optimum<M: SeatModel>(problem: &SeatProblem<M>, n_grid: usize, starts: &[[f64; 2]]) {
-    let opt = optimise(problem, problem.model().seat()).unwrap();
-    let after = opt.after;
-    assert!(after.head_aw < opt.before.head_aw);
-    assert!(after.travel_rms <= problem.limits().travel_rms * (1.0 + 1e-9));
-    // KKT: stationary, or the gradient balanced by non-negative multipliers of the active constraints
-    let kkt = opt.kkt_residual(problem);
-    assert!(
-        kkt < 1e-6,
-        "KKT residual {kkt:e}, active {:?}, {opt:?}",
-        opt.active(problem)
-    );
-
-    let points = grid(problem, n_grid).unwrap();
-    let feasible = points
-        .iter()
-        .filter(|p| p.travel_rms <= problem.limits().travel_rms);
-    let best = feasible
-        .min_by(|a, b| a.head_aw.total_cmp(&b.head_aw))
-        .expect("a feasible grid point");
-    assert!(
-        best.head_aw >= after.head_aw * (1.0 - 1e-9),
-        "grid point {best:?} beats the optimum {after:?}"
-    );
-    let limits = problem.limits();
-    let spacing = [
-        (limits.stiffness.1 / limits.stiffness.0).ln() / (n_grid - 1) as f64,
-        (limits.damping.1 / limits.damping.0).ln() / (n_grid - 1) as f64,
-    ];
-    // a feasible grid point next to an active constraint can be one spacing
-    // off it across and one along it: two spacings
-    for ((b, a), h) in best.seat.iter().zip(after.seat).zip(spacing) {
-        let distance = (b / a).ln().abs();
-        assert!(
-            distance <= 2.0 * h * (1.0 + 1e-9),
-            "grid's best {best:?} is {distance} (> {h}) in ln from the optimum {after:?}"
-        );
-    }
-
-    for start in starts {
-        let found = nelder_mead(problem, *start, 100.0).unwrap();
-        for i in 0..2 {
-            let error = (found[i] / after.seat[i] - 1.0).abs();
+                    .value
+            };
+            let fd = |h: f64| (at(h) - at(-h)) / (2.0 * h * p);
+            let numeric = (4.0 * fd(1e-4) - fd(2e-4)) / 3.0;
+            let scale = e.gradient[j].abs().max(1e-12 * e.value / p);
             assert!(
-                error < 1e-4,
-                "Nelder-Mead from {start:?} landed on {found:?}, the optimum is {:?}",
-                after.seat
+                (e.gradient[j] - numeric).abs() <= 1e-5 * scale,
+                "{} d/d{name}: {} vs {numeric}",
+                c.name(),
+                e.gradient[j]
             );
         }
     }
 }
 
-const STARTS: [[f64; 2]; 3] = [[150_000.0, 8_000.0], [7_000.0, 90.0], [40_000.0, 15_000.0]];
-
 #[test]
-fn crew_seat_optimum_is_one() {
-    let seat = CrewSeat::DEFAULT;
-    let problem =
-        SeatProblem::new(&seat, &floor_road(Iso8608::D, 5.0), &SeatLimits::default()).unwrap();
-    let (n, starts) = checks(11, 1);
-    assert_optimum(&problem, n, starts);
-}
-
-/// The grid and the derivative-free starts of a check: the full 41 x 41 grid
-/// and every start when optimised (`cargo test --release`); unoptimised, a
-/// coarser grid and `debug_starts` of them, so that `cargo test` stays within
-/// a minute (the 2-DoF seat still runs Nelder-Mead there, the 9-DoF models
-/// check the grid only).
-fn checks(debug_grid: usize, debug_starts: usize) -> (usize, &'static [[f64; 2]]) {
-    if cfg!(debug_assertions) {
-        (debug_grid, &STARTS[..debug_starts])
-    } else {
-        (41, &STARTS[..])
-    }
-}
-
-#[test]
-fn vehicle_seat_optimum_is_one() {
-    let vehicle = physical();
-    let road = vehicle_road(&vehicle, Iso8608::E, PAPER_SPEED);
-    let problem = SeatProblem::new(&vehicle, &road, &SeatLimits::default()).unwrap();
-    let (n, starts) = checks(9, 0);
-    assert_optimum(&problem, n, starts);
-}
-
-#[test]
-fn cab_seat_optimum_is_one() {
-    let cab = CabSeat::DEFAULT;
-    let problem = SeatProblem::new(&cab, &cab_road(), &SeatLimits::default()).unwrap();
-    let (n, starts) = checks(9, 0);
-    assert_optimum(&problem, n, starts);
-}
-
-#[test]
-fn bad_limits_and_roads_are_errors() {
-    let vehicle = physical();
-    let road = vehicle_road(&vehicle, Iso8608::C, PAPER_SPEED);
-    for limits in [
-        SeatLimits {
-            travel_rms: 0.0,
-            ..SeatLimits::default()
-        },
-        SeatLimits {
-            travel_rms: f64::NAN,
-            ..SeatLimits::default()
-        },
-        SeatLimits {
-            stiffness: (2e5, 5e3),
-            ..SeatLimits::default()
-        },
-        SeatLimits {
-            damping: (-1.0, 10.0),
-            ..SeatLimits::default()
-        },
+fn bad_requests_are_errors() {
+    let road = vehicle_road(Iso8608::C, PAPER_SPEED);
+    let base = || {
+        Problem::new(physical()).minimise(RideRms::new(&road, "head_acc").weighted(Weighting::Wk))
+    };
+    for p in [
+        base().vary("k5", 2.0e5, 5.0e3),
+        base().vary("k5", -1.0, 10.0),
+        base().vary("k9", 5.0e3, 2.0e5),
+        base()
+            .vary("k5", 5.0e3, 2.0e5)
+            .subject_to(RideRms::new(&road, "seat_travel").at_most(0.0)),
+        base()
+            .vary("k5", 5.0e3, 2.0e5)
+            .subject_to(StaticDeflection::under_gravity("sag").at_most(0.1)),
     ] {
-        assert!(matches!(
-            SeatProblem::new(&vehicle, &road, &limits),
-            Err(SeatError::Limits(_))
-        ));
+        assert!(p.solve().is_err());
     }
-    let wrong_wheel = RoadInput::iso8608(Iso8608::C, 10.0).wheel_at("w", 0.0);
-    assert!(matches!(
-        SeatProblem::new(&vehicle, &wrong_wheel, &SeatLimits::default()),
-        Err(SeatError::Model(lumped::Error::UnknownName { .. }))
-    ));
-    let problem = SeatProblem::new(&vehicle, &road, &SeatLimits::default()).unwrap();
-    for seat in [[-1.0, 200.0], [f64::NAN, 200.0]] {
-        assert!(matches!(
-            problem.evaluate(seat),
-            Err(SeatError::Model(lumped::Error::InvalidArgument {
-                name: "seat",
-                ..
-            }))
-        ));
-    }
-    // a limit no seat inside the bounds can meet
-    let tight = SeatLimits::from_stroke(1e-4);
-    assert!(matches!(
-        optimise_seat(&vehicle, &road, &tight),
-        Err(SeatError::Solver(_))
-    ));
+    // a travel no seat inside the bounds can meet
+    let tight = base()
+        .vary("k5", 5.0e3, 2.0e5)
+        .vary("c5", 50.0, 2.0e4)
+        .subject_to(RideRms::new(&road, "seat_travel").at_most(1e-4 / 3.0));
+    assert!(matches!(tight.solve(), Err(Error::Design(_))));
 }

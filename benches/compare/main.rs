@@ -18,8 +18,6 @@ mod general;
 
 #[path = "../frequency_domain/mod.rs"]
 mod frequency_domain;
-#[path = "../../examples/comfort/seat.rs"]
-mod seat;
 
 use std::hint::black_box;
 use std::sync::OnceLock;
@@ -139,31 +137,38 @@ fn main() {
     );
 }
 
-/// W6: the seat optimisation of examples/comfort/seat.rs on the 9-DoF model
+/// W6: the seat optimisation of examples/comfort on the 9-DoF model
 /// (Table 3 with Kf/Cf interchanged), class C at 40 km/h, from the paper's
-/// seat; the quadrature nodes are built once, outside the timing, as on the
-/// Python side.
+/// seat, by `lumped::design` (its quadrature rule chosen inside the timing).
 fn seat_entries() -> Vec<Entry> {
+    use lumped::comfort::Weighting;
+    use lumped::design::{Problem, RideRms};
     use lumped::models::VehicleCrew;
-    use lumped::road::Iso8608;
+    use lumped::road::{Iso8608, RoadInput};
     let model = VehicleCrew::DEFAULT.with_suspension_values_swapped();
-    let road = seat::vehicle_road(&model, Iso8608::C, seat::PAPER_SPEED);
-    let problem = match seat::SeatProblem::new(&model, &road, &seat::SeatLimits::default()) {
-        Ok(problem) => problem,
-        Err(e) => {
-            return vec![Entry {
-                name: "W6 seat optimisation".to_owned(),
-                outcome: Err(format!("failed: {e}")),
-            }];
-        }
-    };
+    let road = RoadInput::iso8608(Iso8608::C, 40.0 / 3.6)
+        .wheel_at("a1", 0.0)
+        .wheel_at("a2", model.l1 + model.l2);
     run(
         "W6 seat optimisation",
-        || seat::optimise(&problem, [model.k5, model.c5]),
+        || {
+            Problem::new(model)
+                .vary("k5", 5.0e3, 2.0e5)
+                .vary("c5", 50.0, 2.0e4)
+                .minimise(RideRms::new(&road, "head_acc").weighted(Weighting::Wk))
+                .subject_to(RideRms::new(&road, "seat_travel").at_most(0.05 / 3.0))
+                .solve()
+        },
         |o| {
             json::object(&[
-                ("seat_opt", json::nums(o.after.seat)),
-                ("seat_aw", json::num(o.after.head_aw)),
+                (
+                    "seat_opt",
+                    json::nums([
+                        o.value("k5").unwrap_or(f64::NAN),
+                        o.value("c5").unwrap_or(f64::NAN),
+                    ]),
+                ),
+                ("seat_aw", json::num(o.objective())),
             ])
         },
     )
