@@ -252,13 +252,16 @@ fn gradients_match_central_differences() {
         let e = c.evaluate(&v, &names).unwrap();
         for (j, name) in names.iter().enumerate() {
             let p = v.parameter(name).unwrap();
-            let at = |h: f64| {
-                c.evaluate(&v.with_parameter(name, p * (1.0 + h)).unwrap(), &[])
-                    .unwrap()
-                    .value
+            let mut fd = |h: f64| {
+                let mut at = |h: f64| {
+                    c.evaluate(&v.with_parameter(name, p * (1.0 + h)).unwrap(), &[])
+                        .unwrap()
+                        .value
+                };
+                (at(h) - at(-h)) / (2.0 * h * p)
             };
-            let fd = |h: f64| (at(h) - at(-h)) / (2.0 * h * p);
-            let numeric = (4.0 * fd(1e-4) - fd(2e-4)) / 3.0;
+            let (fine, coarse) = (fd(1e-4), fd(2e-4));
+            let numeric = (4.0 * fine - coarse) / 3.0;
             let scale = e.gradient[j].abs().max(1e-12 * e.value / p);
             assert!(
                 (e.gradient[j] - numeric).abs() <= 1e-5 * scale,
