@@ -16,6 +16,9 @@ use crate::designs::{
     spectral_radius,
 };
 
+/// Discrete poles.
+type Poles = Vec<Complex<f64>>;
+
 lumped::model! {
     /// Occupant and seat as one rigid mass on the seat suspension over a
     /// fixed floor, the actuator between them.
@@ -98,7 +101,7 @@ pub fn with_luenberger(plant: &StateSpace, f_hz: f64) -> Result<f64> {
 pub fn vehicle_and_rigid_mass(
     plant: &StateSpace,
     v: &ActiveVehicleCrew,
-) -> Result<(Vec<Complex<f64>>, Vec<Complex<f64>>)> {
+) -> Result<(Poles, Poles)> {
     let k = designs::seat_controller(&designs::paper_gain()?.gain, SEAT_NOISE)?;
     let unstable = |sys: StateSpace| -> Result<Vec<Complex<f64>>> {
         Ok(sys
