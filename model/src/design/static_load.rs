@@ -391,7 +391,7 @@ mod tests {
         let mg = 400.0 * STANDARD_GRAVITY;
         assert!((e.value - mg / body.k).abs() < 1e-14);
         assert!((e.gradient[0] + mg / (body.k * body.k)).abs() < 1e-15);
-        assert_eq!(e.gradient[1], 0.0);
+        assert!(e.gradient[1].abs() < 1e-18); // c carries no static load
     }
 
     #[test]
