@@ -98,10 +98,7 @@ pub fn with_luenberger(plant: &StateSpace, f_hz: f64) -> Result<f64> {
 /// The poles outside the unit circle of the paper's controller (10 um
 /// predictor) around the 9-DoF vehicle and around [`RigidOccupant`] on the
 /// vehicle's `k5`, `c5`: `(vehicle, rigid mass)`.
-pub fn vehicle_and_rigid_mass(
-    plant: &StateSpace,
-    v: &ActiveVehicleCrew,
-) -> Result<(Poles, Poles)> {
+pub fn vehicle_and_rigid_mass(plant: &StateSpace, v: &ActiveVehicleCrew) -> Result<(Poles, Poles)> {
     let k = designs::seat_controller(&designs::paper_gain()?.gain, SEAT_NOISE)?;
     let unstable = |sys: StateSpace| -> Result<Vec<Complex<f64>>> {
         Ok(sys
