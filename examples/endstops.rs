@@ -23,25 +23,22 @@
 #[path = "comfort/control.rs"]
 #[allow(dead_code)]
 mod control;
-#[path = "paper/seat.rs"]
-#[allow(dead_code)]
-mod paper_seat;
-#[path = "common/plots.rs"]
-mod plots;
-
+use std::path::PathBuf;
 use std::time::Instant;
 
 use control::Design;
 use lumped::StateSpace;
 use lumped::comfort::{Exposure, RunningRms, Weighting};
 use lumped::design::{Criterion, Optimum, PeakOutput, Problem, RideRms};
+// `control` (shared with examples/comfort) reaches the paper's seat designs as `crate::paper_seat`
 use lumped::models::{
     ActiveVehicleCrew, ActiveVehicleCrewWithStops, VehicleCrew, VehicleCrewWithStops, paper_bump,
+    paper_seat,
 };
 use lumped::nalgebra::DMatrix;
+use lumped::plot::{self, Band, Chart, Curve, Marker};
 use lumped::road::{Iso8608, Profile, RoadInput};
 use lumped::simulate::{self, ContactKind, PiecewiseResponse};
-use plots::{Band, Chart, Curve, Marker};
 
 /// Sampling rate of every record (Hz).
 const FS: f64 = 2000.0;
@@ -436,7 +433,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             bands: &bands,
             markers: &impacts,
             ..Chart::new(
-                "bump_travel.svg",
                 "Seat travel on the paper's bump (Table 3 seat)",
                 "time (s)",
                 "seat travel y5 - y - xp theta (mm)",
@@ -445,14 +441,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let curves = [
             Curve {
                 name: "linear (no stops)",
-                points: plots::points(&t, without.output("seat_travel")?, 1e3, 4000),
+                points: plot::points(&t, without.output("seat_travel")?, 1e3, 4000),
             },
             Curve {
                 name: "with end-stops",
-                points: plots::points(&t, with.output("seat_travel")?, 1e3, 4000),
+                points: plot::points(&t, with.output("seat_travel")?, 1e3, 4000),
             },
         ];
-        let path = plots::draw(&plots::plot_dir("endstops")?, &chart, &curves)?;
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map_or_else(|| PathBuf::from("target"), PathBuf::from);
+        let path = plot::plot_dir(target.join("endstops"))?.join("bump_travel.svg");
+        plot::lines(&path, &chart, &curves)?;
         println!("\nwrote {}", path.display());
     }
     println!("done in {:.1} s", started.elapsed().as_secs_f64());

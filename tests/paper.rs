@@ -1,20 +1,15 @@
-//! The seed paper's numbers, reproduced by the code of `examples/paper`.
+//! The seed paper's numbers, reproduced by `lumped::models::{paper_seat,
+//! paper_vehicle}`.
 //!
-//! The example's computation modules are compiled into this test, so what the
-//! example prints is what is pinned here. Reference values were computed
+//! `examples/paper` prints what those modules compute, so what the example
+//! prints is what is pinned here. Reference values were computed
 //! independently from the same topology with numpy, scipy and
 //! python-control 0.10.2 by `tests/paper_reference.py` (run it as its
 //! docstring says); the printed values of the paper are quoted where compared.
 
-#[allow(dead_code)] // shared with the example; not every item is used here
-#[path = "../examples/paper/seat.rs"]
-mod seat;
-#[allow(dead_code)] // shared with the example; not every item is used here
-#[path = "../examples/paper/vehicle.rs"]
-mod vehicle;
-
 use lumped::models::{
     CrewSeat, PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, VehicleCrew, paper_bump,
+    paper_seat as seat, paper_vehicle as vehicle,
 };
 use lumped::nalgebra::Complex;
 use lumped::{Result, SecondOrderModel};

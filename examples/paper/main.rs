@@ -6,14 +6,11 @@
 //!
 //! Run with `cargo run --release --example paper`. Plots go to `target/paper/`.
 
-#[path = "../common/plots.rs"]
-mod plots;
-mod seat;
 mod seat_report;
 mod table;
-mod vehicle;
 mod vehicle_report;
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use lumped::models::{CrewSeat, VehicleCrew};
@@ -25,7 +22,7 @@ pub type AnyResult<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 fn main() -> AnyResult<()> {
     let start = Instant::now();
-    let dir = plots::plot_dir("paper")?;
+    let dir = lumped::plot::plot_dir(target_dir().join("paper"))?;
     let vehicle = VehicleCrew::DEFAULT;
     let mut written = Vec::new();
 
@@ -41,6 +38,11 @@ fn main() -> AnyResult<()> {
     }
     println!("\nDone in {:.2} s.", start.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The build's target directory: `$CARGO_TARGET_DIR`, else `target`.
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| PathBuf::from("target"), PathBuf::from)
 }
 
 /// Four decimals.

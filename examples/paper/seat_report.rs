@@ -2,12 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use lumped::models::CrewSeat;
+use lumped::models::{CrewSeat, paper_seat as seat};
 use lumped::nalgebra::{Complex, DMatrix};
+use lumped::plot::{self, Chart, Curve};
 
-use crate::plots::{self, Chart, Curve};
 use crate::table::{Table, title};
-use crate::{AnyResult, complex, seat};
+use crate::{AnyResult, complex};
 
 /// The gain of Fig. 5, in units of 1e7.
 const PAPER_GAIN: [f64; 5] = [0.1414, 0.0000, 2.5219, 0.0033, 5.7996];
@@ -166,16 +166,17 @@ fn plot_steps(dir: &Path, records: &[(&str, &seat::StepRecord)]) -> AnyResult<Pa
         .iter()
         .map(|(name, r)| Curve {
             name,
-            points: plots::points(&r.time, &r.travel, 1e3, 2000),
+            points: plot::points(&r.time, &r.travel, 1e3, 2000),
         })
         .collect();
     let chart = Chart::new(
-        "seat_step_travel.svg",
         "Crew seat: travel U1 - U2 after a 0.01 m floor step",
         "time t (s)",
         "seat travel U1 - U2 (mm)",
     );
-    plots::draw(dir, &chart, &curves)
+    let path = dir.join("seat_step_travel.svg");
+    plot::lines(&path, &chart, &curves)?;
+    Ok(path)
 }
 
 fn plot_force(dir: &Path, records: &[(&str, &seat::StepRecord)]) -> AnyResult<PathBuf> {
@@ -186,14 +187,15 @@ fn plot_force(dir: &Path, records: &[(&str, &seat::StepRecord)]) -> AnyResult<Pa
         .iter()
         .map(|(name, r)| Curve {
             name,
-            points: plots::points(&r.time[..end], &r.force[..end], 1.0, 2000),
+            points: plot::points(&r.time[..end], &r.force[..end], 1.0, 2000),
         })
         .collect();
     let chart = Chart::new(
-        "seat_step_force.svg",
         "Crew seat: actuator force after a 0.01 m floor step",
         "time t (s)",
         "actuator force u (N)",
     );
-    plots::draw(dir, &chart, &curves)
+    let path = dir.join("seat_step_force.svg");
+    plot::lines(&path, &chart, &curves)?;
+    Ok(path)
 }

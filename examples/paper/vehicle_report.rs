@@ -5,11 +5,12 @@ use std::path::{Path, PathBuf};
 use lumped::SecondOrderModel;
 use lumped::models::{
     PAPER_BUMP_HEIGHT, PAPER_BUMP_LENGTH, PAPER_BUMP_SPEED, VehicleCrew, paper_bump,
+    paper_vehicle as vehicle,
 };
+use lumped::plot::{self, Chart, Curve};
 
-use crate::plots::{self, Chart, Curve};
 use crate::table::{Table, title};
-use crate::{AnyResult, f4, vehicle};
+use crate::{AnyResult, f4};
 
 /// Natural frequency of the chassis the paper reports (Hz).
 const PAPER_CHASSIS_HZ: f64 = 1.6731;
@@ -57,39 +58,14 @@ pub fn print_modes(vehicle: &VehicleCrew) -> AnyResult<()> {
 }
 
 pub fn plot_mode_shapes(dir: &Path, vehicle: &VehicleCrew) -> AnyResult<PathBuf> {
-    let modes = vehicle.undamped_modes()?;
-    let hz = modes.frequencies_hz();
-    let names: Vec<String> = (0..4)
-        .map(|i| format!("mode {} ({:.3} Hz)", i + 1, hz[i]))
-        .collect();
-    let curves: Vec<Curve> = (0..4)
-        .filter_map(|i| {
-            let shape = modes.shape(i)?;
-            let peak = shape
-                .iter()
-                .fold(0.0_f64, |m, v| if v.abs() > m.abs() { *v } else { m });
-            let points = shape
-                .iter()
-                .enumerate()
-                .map(|(j, v)| (j as f64, v / peak))
-                .collect();
-            Some(Curve {
-                name: &names[i],
-                points,
-            })
-        })
-        .collect();
-    let coordinates = VehicleCrew::COORDINATES;
-    let chart = Chart {
-        x_names: &coordinates,
-        ..Chart::new(
-            "vehicle_mode_shapes.svg",
-            "First mode shapes of the 9-DoF vehicle-crew model",
-            "coordinate",
-            "mode shape / its largest entry (-)",
-        )
-    };
-    plots::draw(dir, &chart, &curves)
+    let path = dir.join("vehicle_mode_shapes.svg");
+    plot::mode_shapes(
+        &path,
+        "First mode shapes of the 9-DoF vehicle-crew model",
+        &vehicle.undamped_modes()?,
+        &[0, 1, 2, 3],
+    )?;
+    Ok(path)
 }
 
 // ------------------------------------------------------ chassis investigation
@@ -276,15 +252,16 @@ fn plot_bump(
             let y: Vec<f64> = record.outputs.row(row).iter().copied().collect();
             Some(Curve {
                 name,
-                points: plots::points(&record.time[..end], &y[..end], scale, 1500),
+                points: plot::points(&record.time[..end], &y[..end], scale, 1500),
             })
         })
         .collect();
     let chart = Chart::new(
-        file,
         "Road bump: body parts, seat and chassis",
         "time t (s)",
         y_label,
     );
-    plots::draw(dir, &chart, &curves)
+    let path = dir.join(file);
+    plot::lines(&path, &chart, &curves)?;
+    Ok(path)
 }

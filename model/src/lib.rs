@@ -17,6 +17,8 @@ mod fixed;
 mod linalg;
 pub mod metrics;
 pub mod modal;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod road;
 mod scale;
 mod second_order;

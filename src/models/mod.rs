@@ -21,9 +21,16 @@
 //! * [`VehicleCrewWithStops`], [`ActiveVehicleCrewWithStops`]: the vehicle
 //!   with end-stops on the seat mount (a `+-50 mm` stroke), simulated with
 //!   [`simulate::piecewise`](crate::simulate::piecewise).
+//!
+//! And the paper's computations on them, which `examples/paper` prints and
+//! `tests/paper.rs` pins: [`paper_seat`] (the seat controllers of Fig. 5
+//! and a DLQR design) and [`paper_vehicle`] (modes, the chassis frequency,
+//! the road bump).
 
 mod crew;
 mod crew_seat;
+pub mod paper_seat;
+pub mod paper_vehicle;
 mod road_bump;
 mod tracked;
 mod vehicle_crew;

@@ -1,21 +1,48 @@
-//! The 9-DoF vehicle-crew model: modes, the chassis-frequency investigation,
-//! the road-bump response. Computations only; printing is in `main.rs`.
+//! The seed paper's results on [`VehicleCrew`]: its modes (Table 3 as
+//! printed), the investigation of the chassis frequency the paper reports
+//! (which readings of Table 3 give it), and the response to the road bump.
+//! `examples/paper` prints these and `tests/paper.rs` pins them.
+//!
+//! ```
+//! use lumped::models::{paper_vehicle, VehicleCrew};
+//!
+//! let c = paper_vehicle::chassis_modes(&VehicleCrew::DEFAULT.with_suspension_values_swapped())?;
+//! assert!((c.bounce_hz - 1.6323).abs() < 1e-4); // near the paper's 1.6731 Hz
+//! # Ok::<(), lumped::Error>(())
+//! ```
 
-use lumped::SecondOrderModel;
-use lumped::models::VehicleCrew;
-use lumped::nalgebra::{Complex, DMatrix};
-use lumped::road::RoadEvents;
-use lumped::simulate::{self, InputHold};
-use lumped::{Error, Result, modal};
+use super::VehicleCrew;
+use crate::road::RoadEvents;
+use crate::simulate::{self, InputHold};
+use crate::{Error, Result, SecondOrderModel, modal};
+use nalgebra::{Complex, DMatrix};
 
 /// One undamped mode: frequency, dominant coordinate, its kinetic-energy share.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ModeRow {
+    /// Natural frequency (Hz).
     pub hz: f64,
+    /// The coordinate with the largest share of the mode's kinetic energy.
     pub dominant: String,
+    /// That coordinate's share (0 to 1).
     pub share: f64,
 }
 
-/// Undamped modes of `M q'' + K q = 0`, ascending.
+/// Undamped modes of `M q'' + K q = 0`, ascending, one row each.
+///
+/// # Errors
+///
+/// The errors of [`modal::undamped`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_vehicle, VehicleCrew};
+///
+/// let rows = paper_vehicle::undamped_modes(&VehicleCrew::DEFAULT)?;
+/// assert_eq!((rows.len(), rows[0].dominant.as_str()), (9, "theta"));
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn undamped_modes(model: &VehicleCrew) -> Result<Vec<ModeRow>> {
     let modes = model.undamped_modes()?;
     let hz = modes.frequencies_hz();
@@ -33,12 +60,29 @@ pub fn undamped_modes(model: &VehicleCrew) -> Result<Vec<ModeRow>> {
 }
 
 /// Eigenvalues of the damped model: natural frequency (Hz) and damping ratio.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DampedRow {
+    /// Natural frequency `|s| / 2 pi` (Hz).
     pub wn_hz: f64,
+    /// Damping ratio (1 for a real pole).
     pub zeta: f64,
 }
 
 /// Damped modes (one row per conjugate pair or real pole), ascending in frequency.
+///
+/// # Errors
+///
+/// The errors of the realization and of [`modal::damped`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_vehicle, VehicleCrew};
+///
+/// let rows = paper_vehicle::damped_modes(&VehicleCrew::DEFAULT)?;
+/// assert!(rows.windows(2).all(|w| w[0].wn_hz <= w[1].wn_hz));
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn damped_modes(model: &VehicleCrew) -> Result<Vec<DampedRow>> {
     let a = model.physical()?.a;
     let mut rows: Vec<DampedRow> = modal::damped(&a)?
@@ -53,6 +97,7 @@ pub fn damped_modes(model: &VehicleCrew) -> Result<Vec<DampedRow>> {
 }
 
 /// The chassis modes of one reading of Table 3.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChassisModes {
     /// Undamped mode dominated by the bounce `y` (Hz).
     pub bounce_hz: f64,
@@ -69,20 +114,36 @@ pub struct ChassisModes {
 }
 
 /// A damped mode: natural frequency `wn` (Hz), damping ratio, damped frequency `wd` (Hz).
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Damped {
+    /// Natural frequency (Hz).
     pub wn_hz: f64,
+    /// Damping ratio.
     pub zeta: f64,
+    /// Damped frequency `Im s / 2 pi` (Hz).
     pub wd_hz: f64,
 }
 
 /// A reading of Table 3: a name and the model it gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reading {
+    /// What the reading assumes.
     pub name: &'static str,
+    /// The model under that reading.
     pub model: VehicleCrew,
 }
 
-/// The readings of Table 3 examined for the chassis frequency.
+/// The readings of Table 3 examined for the chassis frequency: as printed,
+/// equal suspension stiffnesses of two magnitudes, stiffness and damping
+/// values swapped, the damping value taken as stiffness.
+///
+/// ```
+/// use lumped::models::{paper_vehicle, VehicleCrew};
+///
+/// let readings = paper_vehicle::readings();
+/// assert_eq!(readings[0].model, VehicleCrew::DEFAULT);
+/// assert_eq!(readings.len(), 6);
+/// ```
 pub fn readings() -> Vec<Reading> {
     let printed = VehicleCrew::DEFAULT;
     let with_k = |k: f64| VehicleCrew {
@@ -130,7 +191,24 @@ pub fn readings() -> Vec<Reading> {
     ]
 }
 
-/// Chassis modes of `model`.
+/// Chassis modes of `model`: the undamped bounce and pitch frequencies,
+/// the damped modes they dominate, and the peak of `|y / a1|`.
+///
+/// # Errors
+///
+/// [`Error::UnknownName`] if the model lacks the coordinates `y`, `theta`
+/// or the input `a1` (never for [`VehicleCrew`]); the errors of the modal
+/// analyses.
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_vehicle, VehicleCrew};
+///
+/// let c = paper_vehicle::chassis_modes(&VehicleCrew::DEFAULT)?;
+/// assert!((c.bounce_hz - 0.376).abs() < 1e-3); // far from the paper's 1.6731 Hz
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn chassis_modes(model: &VehicleCrew) -> Result<ChassisModes> {
     let modes = model.undamped_modes()?;
     let hz = modes.frequencies_hz();
@@ -259,24 +337,50 @@ fn frf_peak(model: &VehicleCrew, out: usize, input: usize) -> Result<f64> {
 }
 
 /// Peak and RMS of one output over the bump record.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PeakRms {
+    /// The displacement output's name.
     pub name: String,
+    /// Largest `|displacement|` (m; NaN if the record lacks the output).
     pub peak_disp: f64,
+    /// R.m.s. displacement (m).
     pub rms_disp: f64,
+    /// Largest `|acceleration|` of `<name>_acc` (m/s²).
     pub peak_acc: f64,
+    /// R.m.s. acceleration (m/s²).
     pub rms_acc: f64,
 }
 
 /// The bump record: time and the model's outputs (one row per output).
+#[derive(Debug, Clone, PartialEq)]
 pub struct BumpRecord {
+    /// Sample times (s).
     pub time: Vec<f64>,
+    /// One row per output, one column per sample.
     pub outputs: DMatrix<f64>,
+    /// The output names, in row order.
     pub names: Vec<String>,
 }
 
 /// Response of `model` to the road events `bump` under its wheels (inputs
 /// `a1`, `a2` and their rates `a1'`, `a2'`), sampled exactly at `h` with the
 /// road and its rate held linearly between samples.
+///
+/// # Errors
+///
+/// [`Error::UnknownName`] for a wheel naming no input; the errors of the
+/// road events and of [`simulate::lsim_continuous`].
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_bump, paper_vehicle, VehicleCrew};
+///
+/// let v = VehicleCrew::DEFAULT;
+/// let record = paper_vehicle::bump_response(&v, &paper_bump(v.l1 + v.l2), 2.0, 1e-3)?;
+/// assert_eq!(record.time.len(), 2001);
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn bump_response(
     model: &VehicleCrew,
     bump: &RoadEvents,
@@ -311,7 +415,18 @@ pub fn bump_response(
     })
 }
 
-/// Peak and RMS of the displacement `name` and acceleration `name_acc` outputs.
+/// Peak and RMS of the displacement `name` and acceleration `name_acc`
+/// outputs of `record`, one row per name (NaN for an output it lacks).
+///
+/// ```
+/// use lumped::models::{paper_bump, paper_vehicle, VehicleCrew};
+///
+/// let v = VehicleCrew::DEFAULT;
+/// let record = paper_vehicle::bump_response(&v, &paper_bump(v.l1 + v.l2), 2.0, 1e-3)?;
+/// let head = &paper_vehicle::peak_rms(&record, &["head"])[0];
+/// assert!(head.peak_disp > head.rms_disp && head.peak_acc > 0.0);
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn peak_rms(record: &BumpRecord, names: &[&str]) -> Vec<PeakRms> {
     let row = |name: &str| record.names.iter().position(|n| n == name);
     let stats = |i: Option<usize>| match i {
