@@ -58,8 +58,12 @@ pub fn plot_dir(example: &str) -> Result<PathBuf, PlotError> {
 }
 
 /// Draws the curves into `dir/chart.file` with `lumped::plot::lines`;
-/// returns the path written.
-pub fn draw(dir: &Path, chart: &Chart, curves: &[Curve]) -> Result<PathBuf, PlotError> {
+/// returns the path written (the boxed error the includers return).
+pub fn draw(
+    dir: &Path,
+    chart: &Chart,
+    curves: &[Curve],
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
     let path = dir.join(chart.file);
     let lib = lumped::plot::Chart {
         title: chart.title,

@@ -350,7 +350,7 @@ impl TimeRecord for PiecewiseResponse {
 ///     DMatrix::zeros(1, 1),
 /// )?
 /// .with_output_names(["y"])?;
-/// let response = step(&lag, &StepSettings::new(0, 3.0))?;
+/// let response = step(&lag, &StepSettings::new(0, 3.0).with_time_step(0.01))?;
 /// let path = std::env::temp_dir().join("lumped-plot-time-doc.svg");
 /// plot::time_history(&path, &Chart::new("Step", "time t (s)", "y (-)"), &response, &["y"])?;
 /// # Ok::<(), Box<dyn std::error::Error>>(())

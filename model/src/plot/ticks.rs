@@ -91,7 +91,8 @@ mod tests {
         assert_eq!(tick(0.25, 0.05), "0.25");
         assert_eq!(tick(3.0, f64::NAN), "3");
         assert_eq!(log_tick(-1.0), "0");
-        assert_eq!(log_tick(5e4), "5e4");
+        assert_eq!(log_tick(5e4), "50000");
+        assert_eq!(log_tick(5e5), "5e5");
     }
 
     #[test]
