@@ -4,6 +4,9 @@
 
 pub use lumped_fixed as fixed;
 pub use lumped_macros::model;
+// With the cargo feature `plot` this carries `lumped::plot` (the runtime's
+// `plot` module): the examples and tests get it through the dev-dependency on
+// `lumped-model` with that feature, a user's build only through `plot`.
 pub use lumped_model::*;
 pub use nalgebra;
 
@@ -20,8 +23,10 @@ pub mod __private {
     pub use nalgebra;
 }
 
-/// The user guide: each page is also doc-tested.
+/// The user guide: each page is also doc-tested. Start with [`start`](guide::start).
 pub mod guide {
+    #[doc = include_str!("../docs/start.md")]
+    pub mod start {}
     #[doc = include_str!("../docs/dsl.md")]
     pub mod dsl {}
     #[doc = include_str!("../docs/theory.md")]
