@@ -173,7 +173,7 @@ pub struct LqrDesign {
 /// # Errors
 ///
 /// The errors of the realization, discretization and
-/// [`dlqr`](crate::control::dlqr).
+/// [`control::dlqr`](crate::control::dlqr).
 ///
 /// # Examples
 ///

@@ -63,3 +63,6 @@ pub fn plot_dir(dir: impl AsRef<Path>) -> Result<PathBuf, PlotError> {
     })?;
     Ok(dir.to_owned())
 }
+
+#[cfg(test)]
+mod tests;
