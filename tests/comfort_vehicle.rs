@@ -2,8 +2,6 @@
 //! (the study of `examples/comfort`), on the library's API.
 
 mod comfort_support;
-#[path = "../examples/common/plots.rs"]
-mod common_plots;
 
 use comfort_support::{Design, FORCE, MEASURED, ROAD, closed_loop, spectral_radius};
 use lumped::comfort::{Weighting, ride_rms};
@@ -345,7 +343,7 @@ fn seven_stations_average_the_road() {
 }
 
 fn mode_hz<M: SecondOrderModel>(model: &M, q: &str) -> f64 {
-    let modes = model.undamped_modes().unwrap();
+    let modes = lumped::modal::undamped_of(model).unwrap();
     modes.frequencies_hz()[modes.mode_for_name(q).unwrap()]
 }
 
@@ -370,14 +368,14 @@ fn seven_stations_change_pitch_only() {
 
 #[test]
 fn tick_labels_never_read_minus_zero() {
-    assert_eq!(common_plots::tick(-1e-17, 0.1), "0");
-    assert_eq!(common_plots::tick(-0.04, 0.1), "0");
-    assert_eq!(common_plots::tick(-0.5, 0.1), "-0.5");
-    assert_eq!(common_plots::tick(250.0, 50.0), "250");
-    assert_eq!(common_plots::log_tick(0.2), "0.2");
-    assert_eq!(common_plots::log_tick(100.0), "100");
-    assert_eq!(common_plots::log_tick(2e-6), "2e-6");
-    let p = common_plots::points(&[0.0, 1.0, 2.0, 3.0, 4.0], &[0.0; 5], 1.0, 2);
+    assert_eq!(lumped::plot::tick(-1e-17, 0.1), "0");
+    assert_eq!(lumped::plot::tick(-0.04, 0.1), "0");
+    assert_eq!(lumped::plot::tick(-0.5, 0.1), "-0.5");
+    assert_eq!(lumped::plot::tick(250.0, 50.0), "250");
+    assert_eq!(lumped::plot::log_tick(0.2), "0.2");
+    assert_eq!(lumped::plot::log_tick(100.0), "100");
+    assert_eq!(lumped::plot::log_tick(2e-6), "2e-6");
+    let p = lumped::plot::points(&[0.0, 1.0, 2.0, 3.0, 4.0], &[0.0; 5], 1.0, 2);
     assert_eq!(p.last().map(|p| p.0), Some(4.0));
 }
 

@@ -408,7 +408,7 @@ fn clusters(omega: &[f64]) -> Vec<std::ops::Range<usize>> {
 }
 
 /// Modal sensitivities from the exact derivatives against central
-/// differences of `undamped_modes()`, for every parameter, to 1e-6 relative:
+/// differences of `modal::undamped_of`, for every parameter, to 1e-6 relative:
 /// each mode 1e-3 or more apart from all others by its frequency and its
 /// mass-normalized shape; a cluster of closer modes (the vehicle's two road
 /// wheels are 5e-7 apart, the tracked vehicle's seven nearly repeated) by

@@ -220,7 +220,7 @@ pub fn print(class_c: &Optimum<VehicleCrew>) -> Result<()> {
 /// The lowest undamped mode (Hz) with most of its kinetic energy in the
 /// occupant and the seat, `y1..y5`.
 pub fn occupant_mode(v: &VehicleCrew) -> Result<f64> {
-    let modes = v.undamped_modes()?;
+    let modes = lumped::modal::undamped_of(v)?;
     let names = v.coordinate_names();
     let crew: Vec<usize> = (0..names.len())
         .filter(|&i| matches!(names[i], "y1" | "y2" | "y3" | "y4" | "y5"))

@@ -1,13 +1,26 @@
-//! The 2-DoF crew seat: the paper's pole-placement design reproduced in its
-//! own realization and in the physical coordinates, a DLQR design with
-//! integral action, and the passive seat. Computations only.
+//! The seed paper's crew-seat controllers on [`CrewSeat`]: its
+//! pole-placement design (Fig. 5) reproduced in the paper's own realization
+//! and moved to the physical coordinates, a DLQR design with integral action
+//! (Bryson weights), and the floor-step response that checks both against
+//! the requirements of Section 5. `examples/paper` prints these and
+//! `tests/paper.rs` pins them.
+//!
+//! ```
+//! use lumped::models::{paper_seat, CrewSeat};
+//!
+//! let seat = CrewSeat::DEFAULT;
+//! let design = paper_seat::paper_design(&seat)?;
+//! let step = paper_seat::floor_step(&seat, Some(&design.gain_direct))?;
+//! assert!(paper_seat::meets_requirements(&step));
+//! # Ok::<(), lumped::Error>(())
+//! ```
 
-use lumped::control::{augment_integral_names, dlqr, place};
-use lumped::metrics::{StepInfo, StepInfoSettings};
-use lumped::models::CrewSeat;
-use lumped::nalgebra::{Complex, DMatrix};
-use lumped::simulate::{self, StepSettings};
-use lumped::{Discretization, Result, SecondOrderModel, StateSpace};
+use super::CrewSeat;
+use crate::control::{augment_integral_names, dlqr, place};
+use crate::metrics::{StepInfo, StepInfoSettings};
+use crate::simulate::{self, StepSettings};
+use crate::{Discretization, Result, SecondOrderModel, StateSpace};
+use nalgebra::{Complex, DMatrix};
 
 /// Sampling time of the paper's controller (s).
 pub const TS: f64 = 0.0005;
@@ -18,11 +31,15 @@ pub const DURATION: f64 = 6.0;
 /// The two closed-loop poles the paper adds to the three plant zeros.
 pub const EXTRA_POLES: [f64; 2] = [0.9992, 0.5];
 
-/// Bryson weights of the DLQR design: largest acceptable travel, integral
-/// of travel and actuator force.
+/// Bryson weights of the DLQR design: the largest acceptable travel,
+/// integral of travel and actuator force (each weight is one over its square).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bryson {
+    /// Largest acceptable travel `U1 - U2` (m).
     pub travel: f64,
+    /// Largest acceptable integral of the travel (m s).
     pub integral: f64,
+    /// Largest acceptable actuator force (N).
     pub force: f64,
 }
 
@@ -36,6 +53,7 @@ pub const BRYSON: Bryson = Bryson {
 
 /// The paper's design as printed in Fig. 5, and the same design on the
 /// generated model.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PaperDesign {
     /// Zeros of the discrete plant from `u` to `U1 - U2` (paper's `z`).
     pub zeros: Vec<Complex<f64>>,
@@ -78,7 +96,27 @@ fn force_column(sys: &StateSpace) -> Result<DMatrix<f64>> {
     Ok(sys.select_names(&["u"], &["travel"])?.b)
 }
 
-/// Reproduces Fig. 5 and moves the design onto the generated model.
+/// Reproduces Fig. 5 and moves the design onto the generated model: the
+/// discrete zeros of `u -> U1 - U2` at [`TS`], the gain that places the
+/// closed-loop poles on them and on [`EXTRA_POLES`] in the paper's
+/// realization, the same gain through the change of coordinates, and the
+/// gain placed directly on the generated model.
+///
+/// # Errors
+///
+/// The errors of the realization, discretization, zeros and placement
+/// ([`Error`](crate::Error)); none for the paper's values.
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_seat, CrewSeat};
+///
+/// let design = paper_seat::paper_design(&CrewSeat::DEFAULT)?;
+/// assert!((design.zeros[0].re + 0.9477).abs() < 1e-4); // Fig. 5
+/// assert!((design.gain_tutorial[(0, 4)] / 1e7 - 5.7996).abs() < 1e-4);
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn paper_design(seat: &CrewSeat) -> Result<PaperDesign> {
     let tutorial = seat
         .tutorial_realization()?
@@ -118,14 +156,34 @@ pub fn paper_design(seat: &CrewSeat) -> Result<PaperDesign> {
 }
 
 /// DLQR gain with integral action on the generated model (Bryson weights).
+#[derive(Debug, Clone, PartialEq)]
 pub struct LqrDesign {
+    /// The gain `K` of `u = -K x` on `[U1, U2, v1, v2, xi]`.
     pub gain: DMatrix<f64>,
+    /// The closed-loop poles, sorted by real then imaginary part.
     pub closed_loop: Vec<Complex<f64>>,
+    /// The residual of the discrete Riccati equation.
     pub residual: f64,
 }
 
-/// `Q = c'c / travel^2 + e5 e5' / integral^2`, `R = 1 / force^2` on
-/// `[U1, U2, v1, v2, xi]`, `c` the travel row of `C`.
+/// The DLQR design on the generated model at [`TS`] with an integrator of
+/// the travel: `Q = c'c / travel^2 + e5 e5' / integral^2`, `R = 1 /
+/// force^2` on `[U1, U2, v1, v2, xi]`, `c` the travel row of `C`.
+///
+/// # Errors
+///
+/// The errors of the realization, discretization and
+/// [`control::dlqr`](crate::control::dlqr).
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_seat, CrewSeat};
+///
+/// let lqr = paper_seat::lqr_design(&CrewSeat::DEFAULT, &paper_seat::BRYSON)?;
+/// assert!(lqr.residual < 1e-9 && lqr.closed_loop.iter().all(|p| p.norm() < 1.0));
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn lqr_design(seat: &CrewSeat, weights: &Bryson) -> Result<LqrDesign> {
     let aug = with_integral(&generated_discrete(seat)?)?;
     let force = aug.select_names(&["u"], &["travel"])?;
@@ -142,23 +200,54 @@ pub fn lqr_design(seat: &CrewSeat, weights: &Bryson) -> Result<LqrDesign> {
 }
 
 /// A floor-step response: time, travel `U1 - U2`, actuator force, metrics.
+#[derive(Debug, Clone, PartialEq)]
 pub struct StepRecord {
+    /// Sample times (s).
     pub time: Vec<f64>,
+    /// Travel `U1 - U2` (m).
     pub travel: Vec<f64>,
+    /// Actuator force `u = -K x` (N).
     pub force: Vec<f64>,
+    /// Step metrics of the travel, 2 % band of the step, final value 0.
     pub info: StepInfo,
+    /// Settling time into the 5 % band (s; `None`: never settles).
     pub settle_5: Option<f64>,
 }
 
 impl StepRecord {
     /// Largest `|u|` (N).
+    ///
+    /// ```
+    /// use lumped::models::{paper_seat, CrewSeat};
+    ///
+    /// let passive = paper_seat::floor_step(&CrewSeat::DEFAULT, None)?;
+    /// assert_eq!(passive.peak_force(), 0.0);
+    /// # Ok::<(), lumped::Error>(())
+    /// ```
     pub fn peak_force(&self) -> f64 {
         self.force.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
     }
 }
 
-/// Step of `STEP` in the floor under the state feedback `u = -K x` on
-/// `[U1, U2, v1, v2, xi]` (`None`: the passive seat, `u = 0`).
+/// Step of [`STEP`] in the floor under the state feedback `u = -K x` on
+/// `[U1, U2, v1, v2, xi]` (`None`: the passive seat, `u = 0`), simulated
+/// for [`DURATION`] at [`TS`].
+///
+/// # Errors
+///
+/// [`Error::Shape`](crate::Error::Shape) for a gain that is not `1 x 5`;
+/// the errors of the realization, simulation and metrics.
+///
+/// # Examples
+///
+/// ```
+/// use lumped::models::{paper_seat, CrewSeat};
+///
+/// let passive = paper_seat::floor_step(&CrewSeat::DEFAULT, None)?;
+/// assert!(passive.info.overshoot_percent() > 30.0);
+/// assert!(!paper_seat::meets_requirements(&passive));
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn floor_step(seat: &CrewSeat, gain: Option<&DMatrix<f64>>) -> Result<StepRecord> {
     let aug = with_integral(&generated_discrete(seat)?)?;
     let k = gain
@@ -192,6 +281,15 @@ pub fn floor_step(seat: &CrewSeat, gain: Option<&DMatrix<f64>>) -> Result<StepRe
 }
 
 /// The requirements of Section 5: overshoot below 5 % of the step, settling within 5 s.
+///
+/// ```
+/// use lumped::models::{paper_seat, CrewSeat};
+///
+/// let seat = CrewSeat::DEFAULT;
+/// let lqr = paper_seat::lqr_design(&seat, &paper_seat::BRYSON)?;
+/// assert!(paper_seat::meets_requirements(&paper_seat::floor_step(&seat, Some(&lqr.gain))?));
+/// # Ok::<(), lumped::Error>(())
+/// ```
 pub fn meets_requirements(record: &StepRecord) -> bool {
     record.info.overshoot_percent() < 5.0 && record.info.settling_time().is_some_and(|t| t < 5.0)
 }
