@@ -20,121 +20,14 @@
 //! cargo run --release --example endstops
 //! ```
 
-/// The two active seats of the comfort study (examples/comfort/designs.rs):
-/// the DLQR with integral action designed on the 2-DoF seat and given the
-/// measured travel through its Kalman predictor, and the LQG on the 9-DoF
-/// vehicle, both at 0.5 ms.
-mod control {
-    use lumped::control::{Regulator, augment_integral_names, dlqe, dlqr};
-    use lumped::models::{ActiveVehicleCrew, CrewSeat, VehicleCrew};
-    use lumped::nalgebra::DMatrix;
-    use lumped::{Discretization, Result, SecondOrderModel, StateSpace};
-
-    const TS: f64 = 0.0005;
-    pub const MEASURED: &str = "seat_travel";
-    pub const FORCE: &str = "u";
-
-    /// The seat designs.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-    pub enum Design {
-        Passive,
-        SeatLqr,
-        VehicleLqg,
-    }
-
-    /// [`ActiveVehicleCrew`] with the suspension values of Table 3 interchanged.
-    pub fn vehicle() -> ActiveVehicleCrew {
-        let s = VehicleCrew::DEFAULT.with_suspension_values_swapped();
-        ActiveVehicleCrew {
-            kf: s.kf,
-            kr: s.kr,
-            cf: s.cf,
-            cr: s.cr,
-            ..ActiveVehicleCrew::DEFAULT
-        }
-    }
-
-    /// The vehicle discrete at 0.5 ms, inputs `[a1, a2, u]`.
-    pub fn plant(v: &ActiveVehicleCrew) -> Result<StateSpace> {
-        v.proper()?
-            .select_names(&["a1", "a2", FORCE], &[MEASURED, "head_acc"])?
-            .discretize(TS, Discretization::Zoh)
-    }
-
-    /// DLQR on `[x; int(travel)]` of `model` with the Bryson weights
-    /// `(travel, integral, head_acc, force)` (`head_acc` None: not weighted),
-    /// through a Kalman predictor of `model` (`disturbances`: 1 mm; sensor noise `sigma`).
-    fn lqg(
-        model: &StateSpace,
-        w: (f64, f64, Option<f64>, f64),
-        disturbances: &[&str],
-        sigma: f64,
-    ) -> Result<StateSpace> {
-        let aug = augment_integral_names(model, &[MEASURED])?;
-        let row = |name: &str| -> Result<DMatrix<f64>> {
-            Ok(aug.c.rows(aug.output_index(name)?, 1).into_owned())
-        };
-        let travel = row(MEASURED)?;
-        let mut q = travel.transpose() * &travel / w.0.powi(2);
-        if let Some(h) = w.2 {
-            let head = row("head_acc")?;
-            q += head.transpose() * &head / h.powi(2);
-        }
-        let n = model.n_states();
-        q[(n, n)] += w.1.powi(-2);
-        let b = aug.select_names(&[FORCE], &[MEASURED])?.b;
-        let gain = dlqr(&aug.a, &b, &q, &DMatrix::from_element(1, 1, w.3.powi(-2)))?
-            .gain()
-            .clone();
-        let g = model.select_names(disturbances, &[MEASURED])?;
-        let qn = DMatrix::identity(disturbances.len(), disturbances.len()) * 1e-6;
-        let l = dlqe(
-            &g.a,
-            &g.b,
-            &g.c,
-            &qn,
-            &DMatrix::from_element(1, 1, sigma * sigma),
-        )?
-        .gain()
-        .clone();
-        let (k, ki) = (gain.columns(0, n).into_owned(), -gain.columns(n, 1));
-        Regulator::new(model, &k, &l)
-            .measured(&[MEASURED])
-            .inputs(&[FORCE])
-            .with_integral(&[MEASURED], &ki)?
-            .build()?
-            .select_names(&[MEASURED], &[FORCE])
-    }
-
-    /// The controller of `design` on `plant` (`None` for the passive seat).
-    pub fn controller(design: Design, plant: &StateSpace) -> Result<Option<StateSpace>> {
-        Ok(match design {
-            Design::Passive => None,
-            Design::SeatLqr => {
-                let seat = CrewSeat::DEFAULT
-                    .proper()?
-                    .select_names(&["w", FORCE], &["travel"])?
-                    .discretize(TS, Discretization::Zoh)?
-                    .with_output_names([MEASURED])?;
-                Some(lqg(&seat, (2e-4, 1e-5, None, 5e3), &["w"], 1e-5)?)
-            }
-            Design::VehicleLqg => Some(lqg(
-                plant,
-                (0.01, 1e-3, Some(1.0), 1e3),
-                &["a1", "a2"],
-                1e-3,
-            )?),
-        })
-    }
-}
 use std::path::PathBuf;
 
 use std::time::Instant;
 
-use control::Design;
 use lumped::StateSpace;
 use lumped::comfort::{Exposure, RunningRms, Weighting};
 use lumped::design::{Criterion, Optimum, PeakOutput, Problem, RideRms};
+use lumped::models::paper_comfort::{self as control, Design};
 use lumped::models::{
     ActiveVehicleCrew, ActiveVehicleCrewWithStops, VehicleCrew, VehicleCrewWithStops, paper_bump,
 };
@@ -286,7 +179,7 @@ fn seat_controller(design: Design, k5: f64, c5: f64) -> lumped::Result<Option<St
         c5,
         ..control::vehicle()
     };
-    control::controller(design, &control::plant(&vehicle)?)
+    design.controller(&control::plant(&vehicle)?)
 }
 
 /// The random road of the seat optimisation at `kmh` (both wheels).

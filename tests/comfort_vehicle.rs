@@ -1,11 +1,11 @@
 //! The seat controllers on the whole vehicle and the 7-station comparison
 //! (the study of `examples/comfort`), on the library's API.
 
-mod comfort_support;
-
-use comfort_support::{Design, FORCE, MEASURED, ROAD, closed_loop, spectral_radius};
 use lumped::comfort::{Weighting, ride_rms};
 use lumped::control::augment_integral_names;
+use lumped::models::paper_comfort::{
+    self, Design, FORCE, MEASURED, ROAD, closed_loop, spectral_radius,
+};
 use lumped::models::{ActiveVehicleCrew, CrewSeat, TrackedVehicleCrew, VehicleCrew};
 use lumped::nalgebra::{Complex, DMatrix};
 use lumped::road::{Iso8608, RoadInput};
@@ -15,7 +15,7 @@ use lumped::{Discretization, SecondOrderModel, StateSpace, connect};
 const SPEED: f64 = 40.0 / 3.6;
 
 fn plant() -> StateSpace {
-    comfort_support::plant(&comfort_support::vehicle()).unwrap()
+    paper_comfort::plant(&paper_comfort::vehicle()).unwrap()
 }
 
 fn closed(d: Design, plant: &StateSpace) -> (Option<StateSpace>, StateSpace) {
@@ -41,7 +41,7 @@ fn head_aw(sys: &StateSpace) -> f64 {
 }
 
 fn gm_db(plant: &StateSpace, k: &StateSpace) -> lumped::Margins {
-    comfort_support::loop_transfer(plant, k)
+    paper_comfort::loop_transfer(plant, k)
         .unwrap()
         .stability_margins()
         .unwrap()
@@ -50,10 +50,10 @@ fn gm_db(plant: &StateSpace, k: &StateSpace) -> lumped::Margins {
 #[test]
 fn on_their_own_seat_model_the_loops_have_the_designed_poles() {
     // separation principle: the design's five poles and the predictor's four
-    let seat = comfort_support::seat_plant().unwrap();
+    let seat = paper_comfort::seat_plant().unwrap();
     for g in [
-        comfort_support::paper_gain().unwrap(),
-        comfort_support::seat_lqr_gain().unwrap(),
+        paper_comfort::paper_gain().unwrap(),
+        paper_comfort::seat_lqr_gain().unwrap(),
     ] {
         let designed = g
             .augmented
@@ -61,7 +61,7 @@ fn on_their_own_seat_model_the_loops_have_the_designed_poles() {
             .unwrap()
             .poles()
             .unwrap();
-        let k = comfort_support::seat_controller(&g.gain, comfort_support::SEAT_NOISE).unwrap();
+        let k = paper_comfort::seat_controller(&g.gain, paper_comfort::SEAT_NOISE).unwrap();
         let poles = connect(&[&seat, &k], &["w"], &[MEASURED])
             .unwrap()
             .poles()
@@ -77,7 +77,7 @@ fn on_their_own_seat_model_the_loops_have_the_designed_poles() {
         assert!(poles.iter().all(|p| p.norm() < 1.0));
     }
     // the paper puts its slowest pole at 0.9992
-    let paper = comfort_support::paper_gain().unwrap();
+    let paper = paper_comfort::paper_gain().unwrap();
     let slowest = paper
         .augmented
         .state_feedback_on(&[FORCE], &paper.gain)
@@ -103,7 +103,7 @@ fn the_paper_controller_is_unstable_on_the_vehicle() {
     assert_eq!(unstable.len(), 2);
     for z in unstable {
         // real poles beyond z = 1, at the frequencies of the slow integral loop
-        let f = z.ln().norm() / comfort_support::TS / (2.0 * std::f64::consts::PI);
+        let f = z.ln().norm() / paper_comfort::TS / (2.0 * std::f64::consts::PI);
         assert!(z.im.abs() < 1e-12 && (0.1..0.4).contains(&f), "{z} {f}");
     }
 }
@@ -130,14 +130,14 @@ fn the_paper_controller_margin_says_which_gain_reduction_stabilizes_it() {
 #[test]
 fn fig5_own_loop_has_a_fifth_of_a_decibel() {
     // the pole placed on the sampling zero -0.9477 leaves the loop a margin of ~+0.19 dB at Nyquist
-    let g = comfort_support::paper_gain().unwrap();
-    let m = comfort_support::state_feedback_transfer(&g.augmented, &g.gain)
+    let g = paper_comfort::paper_gain().unwrap();
+    let m = paper_comfort::state_feedback_transfer(&g.augmented, &g.gain)
         .unwrap()
         .stability_margins()
         .unwrap();
     let db = 20.0 * m.gain_margin().log10();
     assert!((0.15..0.25).contains(&db), "{db}");
-    let zero = comfort_support::paper_poles()
+    let zero = paper_comfort::paper_poles()
         .unwrap()
         .into_iter()
         .map(|z| z.re)
@@ -151,18 +151,17 @@ fn the_verdict_on_fig5_depends_on_the_observer() {
     // DLQR's integral gain is about 5 times the paper's
     let p = plant();
     let radius = |sigma: f64| {
-        let noise = comfort_support::Noise {
+        let noise = paper_comfort::Noise {
             measurement: sigma * sigma,
-            ..comfort_support::SEAT_NOISE
+            ..paper_comfort::SEAT_NOISE
         };
-        let k =
-            comfort_support::seat_controller(&comfort_support::paper_gain().unwrap().gain, noise)
-                .unwrap();
+        let k = paper_comfort::seat_controller(&paper_comfort::paper_gain().unwrap().gain, noise)
+            .unwrap();
         spectral_radius(&closed_loop(&p, Some(&k)).unwrap()).unwrap()
     };
     assert!(radius(10e-6) > 1.0 && radius(100e-6) < 1.0);
-    let ratio = comfort_support::seat_lqr_gain().unwrap().gain[(0, 4)]
-        / comfort_support::paper_gain().unwrap().gain[(0, 4)];
+    let ratio = paper_comfort::seat_lqr_gain().unwrap().gain[(0, 4)]
+        / paper_comfort::paper_gain().unwrap().gain[(0, 4)];
     assert!((4.5..5.5).contains(&ratio), "{ratio}");
 }
 
@@ -266,7 +265,7 @@ fn the_loop_by_names_matches_the_loop_with_a_junction() {
         DMatrix::zeros(0, 1),
         DMatrix::zeros(2, 0),
         DMatrix::from_element(2, 1, 1.0),
-        comfort_support::TS,
+        paper_comfort::TS,
     )
     .unwrap()
     .with_names(Vec::<String>::new(), ["heave"], ROAD)
@@ -286,7 +285,7 @@ fn the_loop_by_names_matches_the_loop_with_a_junction() {
 #[test]
 fn the_discrete_passive_ride_agrees_with_the_continuous_model() {
     let (_, c) = closed(Design::Passive, &plant());
-    let v = comfort_support::vehicle();
+    let v = paper_comfort::vehicle();
     for (out, w) in [
         ("head_acc", Some(Weighting::Wk)),
         ("seat_acc", Some(Weighting::Wk)),
@@ -384,14 +383,14 @@ fn the_integral_loop_sees_a_softer_plant_on_the_vehicle() {
     // the actuator is in parallel with the spring it works across, and its
     // force is internal: statically travel = u / ks on the seat model,
     // u / k5 on the vehicle (the chassis feels no net force)
-    let v = comfort_support::vehicle();
+    let v = paper_comfort::vehicle();
     let dc = |sys: StateSpace| {
         sys.select_names(&[FORCE], &[MEASURED])
             .unwrap()
             .dc_gain()
             .unwrap()[(0, 0)]
     };
-    let (s, c) = (dc(comfort_support::seat_plant().unwrap()), dc(plant()));
+    let (s, c) = (dc(paper_comfort::seat_plant().unwrap()), dc(plant()));
     assert!((s * CrewSeat::DEFAULT.ks - 1.0).abs() < 1e-9, "{s}");
     assert!((c * v.k5 - 1.0).abs() < 1e-9, "{c}");
     assert!(c / s > 2.5);
@@ -415,7 +414,7 @@ fn a_rigid_mass_on_k5_c5_gives_the_same_unstable_poles() {
         .unwrap()
         .select_names(&["floor", "u"], &[MEASURED])
         .unwrap()
-        .discretize(comfort_support::TS, Discretization::Zoh)
+        .discretize(paper_comfort::TS, Discretization::Zoh)
         .unwrap();
     let on_mass = connect(&[&rigid, &k.unwrap()], &["floor"], &[MEASURED]).unwrap();
     let outside = |s: &StateSpace| -> Vec<Complex<f64>> {
@@ -434,7 +433,7 @@ fn a_rigid_mass_on_k5_c5_gives_the_same_unstable_poles() {
 
 /// The 2-DoF gain fed back from vehicle states mapped onto the 2-DoF ones.
 fn mapped(gain: &DMatrix<f64>) -> StateSpace {
-    let v = comfort_support::vehicle();
+    let v = paper_comfort::vehicle();
     let aug = augment_integral_names(&plant(), &[MEASURED]).unwrap();
     let n = aug.n_states();
     let masses = [v.m1, v.m2, v.m3, v.m4, v.m5];
@@ -456,8 +455,8 @@ fn mapped(gain: &DMatrix<f64>) -> StateSpace {
 #[test]
 fn the_mapped_state_feedback_is_stable_but_worse() {
     let passive = head_aw(&closed(Design::Passive, &plant()).1);
-    let paper = mapped(&comfort_support::paper_gain().unwrap().gain);
-    let lqr = mapped(&comfort_support::seat_lqr_gain().unwrap().gain);
+    let paper = mapped(&paper_comfort::paper_gain().unwrap().gain);
+    let lqr = mapped(&paper_comfort::seat_lqr_gain().unwrap().gain);
     for s in [&paper, &lqr] {
         assert!(spectral_radius(s).unwrap() < 1.0);
     }
@@ -472,9 +471,9 @@ fn on_a_soft_seat_the_lqg_improves_on_the_passive_seat() {
     let v = ActiveVehicleCrew {
         k5: 5_000.0,
         c5: 302.37,
-        ..comfort_support::vehicle()
+        ..paper_comfort::vehicle()
     };
-    let p = comfort_support::plant(&v).unwrap();
+    let p = paper_comfort::plant(&v).unwrap();
     let passive = head_aw(&closed(Design::OptimisedPassive, &p).1);
     let (k, c) = closed(Design::OptimisedLqg, &p);
     let active = head_aw(&c);

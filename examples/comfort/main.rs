@@ -7,7 +7,7 @@
 //!
 //! `cargo run --release --example comfort` (docs/comfort.md reads the output).
 
-mod designs;
+use lumped::models::paper_comfort as designs;
 mod robustness;
 mod seat;
 mod stations;

@@ -25,10 +25,12 @@
 //! And the paper's computations on them, which `examples/paper` prints and
 //! `tests/paper.rs` pins: [`paper_seat`] (the seat controllers of Fig. 5
 //! and a DLQR design) and [`paper_vehicle`] (modes, the chassis frequency,
-//! the road bump).
+//! the road bump); and [`paper_comfort`], the seat controllers closed around
+//! the whole vehicle that `examples/comfort` compares.
 
 mod crew;
 mod crew_seat;
+pub mod paper_comfort;
 pub mod paper_seat;
 pub mod paper_vehicle;
 mod road_bump;
