@@ -81,7 +81,7 @@ use crate::{Error, Result, StateSpace, check};
 ///
 /// // closed by names: the poles are those of the regulator and of the estimator
 /// let closed = connect(&[&plant, &controller], &[], &["position"])?;
-/// let mut want: Vec<_> = k.closed_loop_poles();
+/// let mut want = k.closed_loop_poles().to_vec();
 /// want.extend_from_slice(kf.closed_loop_poles());
 /// let got = closed.poles()?;
 /// for p in &want {
