@@ -7,7 +7,8 @@
 //! `lyapunov` (continuous and discrete Lyapunov
 //! equations by Bartels-Stewart, and their factor form by Hammarling's
 //! method), `symmetric_eigen` (dense symmetric
-//! eigensolvers) and `const_solve` (`const fn` arithmetic of generated
+//! eigensolvers), `tridiagonal` (the `O(n^2)` symmetric tridiagonal
+//! eigensolver behind chains) and `const_solve` (`const fn` arithmetic of generated
 //! models).
 //!
 //! Every routine reports failure as an [`Error`]. The nalgebra calls that
@@ -23,6 +24,7 @@ pub(crate) mod expm;
 pub(crate) mod inverse;
 pub(crate) mod lyapunov;
 pub(crate) mod symmetric_eigen;
+pub(crate) mod tridiagonal;
 
 use nalgebra::DMatrix;
 

@@ -18,6 +18,7 @@ use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Mat, Par};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
+use super::tridiagonal::{self, Tridiagonal};
 use crate::{Error, Result};
 
 /// Order from which [`decompose`] uses faer (feature `large-modal`): measured crossover of the two
@@ -69,12 +70,18 @@ pub(crate) struct SymmetricDecomposition {
 }
 
 /// Eigendecomposition of the symmetric, finite, square matrix `a` with the
-/// given backend.
+/// given backend; a tridiagonal `a` (exact zeros outside the three central
+/// diagonals: a chain of masses) goes to the `O(n^2)` tridiagonal solver
+/// instead, and back to the backend whenever that one declines (large
+/// clusters of close eigenvalues, see `linalg::tridiagonal`).
 ///
 /// # Errors
 ///
 /// [`Error::NoConvergence`] if the iteration stalls.
 pub(crate) fn decompose(a: DMatrix<f64>, backend: Backend) -> Result<SymmetricDecomposition> {
+    if let Some(decomposition) = Tridiagonal::detect(&a).and_then(tridiagonal::decompose) {
+        return Ok(decomposition);
+    }
     match backend {
         Backend::Nalgebra => with_nalgebra(a),
         #[cfg(feature = "large-modal")]
