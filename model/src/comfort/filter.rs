@@ -112,7 +112,7 @@ impl Weighting {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn filter(self, signal: &[f64], fs: f64) -> Result<Vec<f64>> {
-        checked_signal(signal)?;
+        let peak = checked_peak(signal)?;
         let minimum = self.min_sampling_rate();
         if !(fs.is_finite() && fs >= minimum) {
             return Err(Error::SamplingRateTooLow {
@@ -125,7 +125,6 @@ impl Weighting {
         let sampled = Sampled::new(&modal, 1.0 / fs, InputHold::Linear)?;
         // The filter is linear: a record beyond 2^±SAFE_EXPONENT is run
         // scaled by a power of two (exact) and the output scaled back.
-        let peak = signal.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let e = scale::exponent(peak);
         let shift = if e > SAFE_EXPONENT {
             e - SAFE_EXPONENT
@@ -142,14 +141,19 @@ impl Weighting {
             &scaled
         };
         let corrected = interpolation_corrected(input);
-        let mut out = match modal.n_states() {
-            6 => run::<3>(&sampled, &modal.c, &corrected),
-            _ => run::<4>(&sampled, &modal.c, &corrected),
+        let (mut out, not_finite) = match modal.n_states() {
+            6 => run::<3>(&sampled, &modal.c, corrected, input.len()),
+            _ => run::<4>(&sampled, &modal.c, corrected, input.len()),
         };
         if shift != 0 {
             out.iter_mut().for_each(|y| *y = scale::ldexp(*y, shift));
         }
-        match out.iter().position(|y| !y.is_finite()) {
+        let first_bad = if not_finite || shift != 0 {
+            out.iter().position(|y| !y.is_finite())
+        } else {
+            None
+        };
+        match first_bad {
             Some(k) => Err(Error::Unsupported {
                 reason: format!(
                     "the weighted signal overflows f64 at sample {k} (input peak {peak:e}); scale the record"
@@ -178,23 +182,57 @@ pub(super) fn checked_signal(signal: &[f64]) -> Result<()> {
     }
 }
 
-/// The record with the five-tap correction applied, one sample longer (the
-/// hold needs `v[k+1]` for the last step).
-fn interpolation_corrected(x: &[f64]) -> Vec<f64> {
+/// The five-tap correction of the samples `w` (`w[2]` the centre).
+fn tap(w: [f64; 5]) -> f64 {
+    CORRECTION[0] * (w[0] + w[4]) + CORRECTION[1] * (w[1] + w[3]) + CORRECTION[2] * w[2]
+}
+
+/// The record with the five-tap correction applied, computed as it is
+/// read (no copy of the record): two zeros before it (at rest) and its
+/// linear continuation after it.
+fn interpolation_corrected(x: &[f64]) -> impl Iterator<Item = f64> + '_ {
     let n = x.len();
     let last = x[n - 1];
     let slope = if n > 1 { last - x[n - 2] } else { 0.0 };
-    // two zeros before (at rest), three linear continuations after
-    let mut padded = Vec::with_capacity(n + 5);
-    padded.extend_from_slice(&[0.0, 0.0]);
-    padded.extend_from_slice(x);
-    padded.extend((1..=3).map(|j| last + slope * f64::from(j)));
-    padded
-        .windows(5)
-        .map(|w| {
-            CORRECTION[0] * (w[0] + w[4]) + CORRECTION[1] * (w[1] + w[3]) + CORRECTION[2] * w[2]
-        })
-        .collect()
+    let padded = move |i: usize| match i {
+        0 | 1 => 0.0,
+        i if i < n + 2 => x[i - 2],
+        i => last + slope * (i - n - 1) as f64,
+    };
+    let edge = move |k: usize| tap(std::array::from_fn(|j| padded(k + j)));
+    // the windows of the record itself need no padding: centres 2..n-2
+    let (head, tail) = if n >= 5 {
+        (0..2, n - 2..n)
+    } else {
+        (0..n, 0..0)
+    };
+    head.map(edge)
+        .chain(x.windows(5).map(|w| tap([w[0], w[1], w[2], w[3], w[4]])))
+        .chain(tail.map(edge))
+}
+
+/// Peak magnitude of a non-empty, finite `signal`, in one pass of four
+/// independent lanes; fails as [`checked_signal`].
+fn checked_peak(signal: &[f64]) -> Result<f64> {
+    let mut peak = [0.0_f64; 4];
+    // x * 0 is 0 for a finite x and NaN otherwise: the sum stays 0 exactly
+    // for a finite record
+    let mut finite = [0.0_f64; 4];
+    let mut chunks = signal.chunks_exact(4);
+    for chunk in &mut chunks {
+        for lane in 0..4 {
+            peak[lane] = peak[lane].max(chunk[lane].abs());
+            finite[lane] += chunk[lane] * 0.0;
+        }
+    }
+    for (lane, &v) in chunks.remainder().iter().enumerate() {
+        peak[lane] = peak[lane].max(v.abs());
+        finite[lane] += v * 0.0;
+    }
+    if signal.is_empty() || finite.iter().any(|&s| s != 0.0) {
+        checked_signal(signal)?;
+    }
+    Ok(peak.into_iter().fold(0.0, f64::max))
 }
 
 /// The cascade realization (block lower triangular, 2x2 blocks with
@@ -267,8 +305,18 @@ fn block_diagonal(sys: &StateSpace) -> Result<StateSpace> {
 /// `y[k] = C x[k]` (`D = 0` for every weighting), block by block on the
 /// block-diagonal `Φ` (`B` 2x2 blocks), in the state `z[k] = x[k] - Γb v[k]`:
 /// `z[k+1] = Φ z[k] + (Φ Γb + Γa) v[k]`, `y[k] = C z[k] + C Γb v[k]`, which
-/// needs one input sample per step.
-fn run<const B: usize>(sampled: &Sampled, c: &DMatrix<f64>, v: &[f64]) -> Vec<f64> {
+/// needs one input sample per step. Each block is turned by the scaled
+/// rotation `T_b = [c; c⊥]' / |c|²` of its output row `c`, whose condition
+/// number is 1, so that its output is its first state (no product for
+/// `y`); the blocks are the lanes of arrays, one update for all of them.
+/// `v` yields the corrected record (one value a sample, at least one);
+/// returns the output and whether a sample is not finite.
+fn run<const B: usize>(
+    sampled: &Sampled,
+    c: &DMatrix<f64>,
+    mut v: impl Iterator<Item = f64>,
+    n: usize,
+) -> (Vec<f64>, bool) {
     let phi: [[f64; 4]; B] = std::array::from_fn(|b| {
         let r = 2 * b;
         [
@@ -294,21 +342,65 @@ fn run<const B: usize>(sampled: &Sampled, c: &DMatrix<f64>, v: &[f64]) -> Vec<f6
     let direct: f64 = (0..B)
         .map(|b| c[b][0] * g1[b][0] + c[b][1] * g1[b][1])
         .sum();
-    let mut z: [[f64; 2]; B] = std::array::from_fn(|b| [-g1[b][0] * v[0], -g1[b][1] * v[0]]);
-    v[..v.len() - 1]
-        .iter()
-        .map(|&vk| {
-            let mut y = direct * vk;
-            for b in 0..B {
-                let [z0, z1] = z[b];
-                y += c[b][0] * z0 + c[b][1] * z1;
-                let p = &phi[b];
-                z[b] = [
-                    p[0] * z0 + p[1] * z1 + input[b][0] * vk,
-                    p[2] * z0 + p[3] * z1 + input[b][1] * vk,
-                ];
-            }
-            y
-        })
-        .collect()
+    // in the coordinates w = T^-1 z, T^-1 = [[c0, c1], [-c1, c0]]:
+    // Φ' = T^-1 Φ T, input' = T^-1 input, C' = [1, 0]
+    let rotate = |b: usize, u: [f64; 2]| {
+        [
+            c[b][0] * u[0] + c[b][1] * u[1],
+            c[b][0] * u[1] - c[b][1] * u[0],
+        ]
+    };
+    let mut p = [[0.0; B]; 4];
+    let mut g = [[0.0; B]; 2];
+    for b in 0..B {
+        let s = c[b][0] * c[b][0] + c[b][1] * c[b][1];
+        if s == 0.0 {
+            continue; // a block the output does not see: it stays out
+        }
+        // columns of Φ T = Φ [c0, c1]' / s and Φ [-c1, c0]' / s
+        let f = &phi[b];
+        let t0 = [
+            (f[0] * c[b][0] + f[1] * c[b][1]) / s,
+            (f[2] * c[b][0] + f[3] * c[b][1]) / s,
+        ];
+        let t1 = [
+            (f[1] * c[b][0] - f[0] * c[b][1]) / s,
+            (f[3] * c[b][0] - f[2] * c[b][1]) / s,
+        ];
+        let (r0, r1) = (rotate(b, t0), rotate(b, t1));
+        [p[0][b], p[2][b], p[1][b], p[3][b]] = [r0[0], r0[1], r1[0], r1[1]];
+        [g[0][b], g[1][b]] = rotate(b, input[b]);
+    }
+    let Some(v0) = v.next() else {
+        return (Vec::new(), false);
+    };
+    let start: [[f64; 2]; B] = std::array::from_fn(|b| rotate(b, [-g1[b][0] * v0, -g1[b][1] * v0]));
+    let mut w0: [f64; B] = std::array::from_fn(|b| start[b][0]);
+    let mut w1: [f64; B] = std::array::from_fn(|b| start[b][1]);
+    let mut not_finite = false;
+    let mut out = Vec::with_capacity(n);
+    // the corrected record in stack chunks: the recursion itself is a plain
+    // loop over a slice
+    let mut chunk = [0.0; 256];
+    let mut v = std::iter::once(v0).chain(v).take(n);
+    loop {
+        let mut len = 0;
+        for (slot, value) in chunk.iter_mut().zip(&mut v) {
+            *slot = value;
+            len += 1;
+        }
+        if len == 0 {
+            break;
+        }
+        for &vk in &chunk[..len] {
+            let y = w0.iter().fold(direct * vk, |y, w| y + w);
+            not_finite |= !y.is_finite();
+            let next0: [f64; B] =
+                std::array::from_fn(|b| p[0][b] * w0[b] + p[1][b] * w1[b] + g[0][b] * vk);
+            w1 = std::array::from_fn(|b| p[2][b] * w0[b] + p[3][b] * w1[b] + g[1][b] * vk);
+            w0 = next0;
+            out.push(y);
+        }
+    }
+    (out, not_finite)
 }

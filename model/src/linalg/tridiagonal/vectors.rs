@@ -185,13 +185,14 @@ fn amax(x: &[f64]) -> f64 {
 /// superdiagonals `u1`, `u2`; `L` the multipliers `l`; `swapped[k]` says
 /// whether rows `k` and `k + 1` were interchanged.
 struct ShiftedLu {
-    u0: Vec<f64>,
     u1: Vec<f64>,
     u2: Vec<f64>,
     l: Vec<f64>,
     swapped: Vec<bool>,
-    /// Pivots smaller than this are perturbed in the solve (`dlagts`).
-    tiny: f64,
+    /// The last pivot, unperturbed.
+    last: f64,
+    /// `1 / u0[k]`, pivots smaller than `eps max |U|` perturbed to that size.
+    inverse: Vec<f64>,
 }
 
 impl ShiftedLu {
@@ -250,23 +251,29 @@ impl ShiftedLu {
         if tiny == 0.0 {
             tiny = f64::EPSILON;
         }
+        // pivots below `tiny` pushed away from zero once (`dlagts` does it in
+        // every solve), then inverted: the solves multiply
+        let last = u0[n - 1];
+        let inverse = u0
+            .iter()
+            .map(|&p| 1.0 / if p.abs() < tiny { tiny.copysign(p) } else { p })
+            .collect();
         Self {
-            u0,
+            last,
+            inverse,
             u1,
             u2,
             l,
             swapped,
-            tiny,
         }
     }
 
     fn last_pivot(&self) -> f64 {
-        self.u0[self.u0.len() - 1]
+        self.last
     }
 
-    /// Overwrites `y` with `(T - lambda I)^-1 y`, pivots below `tiny` (or
-    /// whose quotient would overflow) pushed away from zero (`dlagts`,
-    /// job -1).
+    /// Overwrites `y` with `(T - lambda I)^-1 y`, tiny pivots pushed away
+    /// from zero (`dlagts`, job -1).
     fn solve(&self, y: &mut [f64]) {
         let n = y.len();
         for k in 1..n {
@@ -286,13 +293,9 @@ impl ShiftedLu {
             if k + 2 < n {
                 rhs -= self.u2[k] * y[k + 2];
             }
-            let mut pivot = self.u0[k];
-            let mut push = self.tiny.copysign(pivot);
-            while rhs.is_finite() && (pivot.abs() < self.tiny || !(rhs / pivot).is_finite()) {
-                pivot += push;
-                push *= 2.0;
-            }
-            y[k] = rhs / pivot;
+            // an overflow here makes the iterate non-finite, which
+            // `inverse_iteration` refuses
+            y[k] = rhs * self.inverse[k];
         }
     }
 }
