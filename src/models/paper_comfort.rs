@@ -49,7 +49,7 @@ pub const OUTPUTS: [&str; 6] = [
 /// ```
 /// use lumped::models::paper_comfort as pc;
 /// let v = pc::vehicle();
-/// assert!(v.kf < lumped::models::ActiveVehicleCrew::DEFAULT.kf);
+/// assert_eq!((v.kf, v.cf), (1.043658e6, 0.51905e5)); // Table 3's kf and cf interchanged
 /// # Ok::<(), lumped::Error>(())
 /// ```
 pub fn vehicle() -> ActiveVehicleCrew {
