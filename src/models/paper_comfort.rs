@@ -6,7 +6,7 @@
 //! through a Kalman predictor of the 2-DoF model; and an LQG redesigned on
 //! the discretized 9-DoF vehicle. Every controller reads `seat_travel` and
 //! drives `u`, the names of [`ActiveVehicleCrew`], so
-//! [`connect`](crate::connect) closes it around the vehicle by name.
+//! [`connect`] closes it around the vehicle by name.
 //!
 //! ```
 //! use lumped::models::paper_comfort::{self, Design};
