@@ -17,7 +17,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use lumped_model::comfort::{self, Exposure, RunningRms, Weighting};
 use lumped_model::control;
 use lumped_model::metrics::{StepInfo, StepInfoSettings};
-use lumped_model::modal::{self, DampedMode, UndampedModes};
+use lumped_model::modal::{self, DampedMode, DampedModes, UndampedModes};
 use lumped_model::road::{Iso8608, Profile, RoadEvent, RoadEvents, RoadInput};
 use lumped_model::simulate::{self, Response, StepSettings};
 use lumped_model::{
@@ -85,6 +85,16 @@ impl AllFinite for UndampedModes {
         self.angular_frequencies().all_finite()
             && self.shapes().all_finite()
             && self.energy_shares().all_finite()
+    }
+}
+
+impl AllFinite for DampedModes {
+    fn all_finite(&self) -> bool {
+        self.modes().iter().all(AllFinite::all_finite)
+            && (0..self.len()).all(|i| {
+                self.shape(i)
+                    .is_some_and(|v| v.iter().all(AllFinite::all_finite))
+            })
     }
 }
 

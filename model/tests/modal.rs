@@ -374,11 +374,14 @@ fn damped_system_dispatches_on_the_sampling_time() {
     let b = DMatrix::from_column_slice(2, 1, &[0.0, 1.0]);
     let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
     let sys = StateSpace::new(a.clone(), b.clone(), c.clone(), DMatrix::zeros(1, 1)).unwrap();
-    assert_eq!(modal::damped_of(&sys).unwrap(), modal::damped(&a).unwrap());
+    assert_eq!(
+        modal::damped_of(&sys).unwrap().modes(),
+        modal::damped(&a).unwrap().as_slice()
+    );
     let dsys = StateSpace::new_discrete(a.clone() * 0.01, b, c, DMatrix::zeros(1, 1), 0.5).unwrap();
     assert_eq!(
-        modal::damped_of(&dsys).unwrap(),
-        modal::damped_discrete(&dsys.a, 0.5).unwrap()
+        modal::damped_of(&dsys).unwrap().modes(),
+        modal::damped_discrete(&dsys.a, 0.5).unwrap().as_slice()
     );
 }
 

@@ -3,6 +3,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
+use super::damped_shapes::{DampedModes, with_shapes};
 use crate::linalg::{self, Order};
 use crate::units::hz_of_omega;
 use crate::{Result, StateSpace, check};
@@ -264,12 +265,16 @@ pub fn damped_discrete(a: &DMatrix<f64>, ts: f64) -> Result<Vec<DampedMode>> {
     Ok(collect(modes))
 }
 
-/// Modes of a state-space system: [`damped`] for a continuous one,
-/// [`damped_discrete`] with its sampling time for a discrete one.
+/// Modes of a state-space system with their shapes: [`damped`] for a
+/// continuous one, [`damped_discrete`] with its sampling time for a
+/// discrete one, and each mode's eigenvector over the named states
+/// ([`DampedModes`]).
 ///
 /// # Errors
 ///
-/// As [`damped`] and [`damped_discrete`].
+/// As [`damped`] and [`damped_discrete`], and
+/// [`Error::NoConvergence`](crate::Error::NoConvergence) if no shift near
+/// an eigenvalue gives a finite eigenvector.
 ///
 /// # Examples
 ///
@@ -287,12 +292,14 @@ pub fn damped_discrete(a: &DMatrix<f64>, ts: f64) -> Result<Vec<DampedMode>> {
 /// let modes = modal::damped_of(&sys)?;
 /// // z = -0.5 oscillates at the Nyquist frequency pi / ts
 /// assert!((modes[0].continuous_eigenvalue().im - std::f64::consts::PI / 0.01).abs() < 1e-9);
+/// assert_eq!(modes.dominant_name(0), Some("x0"));
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-pub fn damped_of(sys: &StateSpace) -> Result<Vec<DampedMode>> {
+pub fn damped_of(sys: &StateSpace) -> Result<DampedModes> {
     sys.checked()?;
-    match sys.ts {
-        Some(ts) => damped_discrete(&sys.a, ts),
-        None => damped(&sys.a),
-    }
+    let modes = match sys.ts {
+        Some(ts) => damped_discrete(&sys.a, ts)?,
+        None => damped(&sys.a)?,
+    };
+    with_shapes(&sys.a, modes, sys.state_names().to_vec())
 }

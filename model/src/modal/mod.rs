@@ -7,7 +7,8 @@
 //!   Jacobi on `L^-1 F`; mass-normalized shapes, kinetic-energy shares of the
 //!   coordinates ([`UndampedModes`]).
 //! * [`damped`], [`damped_discrete`], [`damped_of`]: eigenvalues from the
-//!   real Schur form, reported like MATLAB's `damp` ([`DampedMode`]).
+//!   real Schur form, reported like MATLAB's `damp` ([`DampedMode`]); for
+//!   a system, with each mode's shape and dominant states ([`DampedModes`]).
 //!
 //! # Examples
 //!
@@ -30,8 +31,10 @@
 //! ```
 
 mod damped;
+mod damped_shapes;
 mod stiffness;
 mod undamped;
 
 pub use damped::{DampedMode, damped, damped_discrete, damped_of};
+pub use damped_shapes::DampedModes;
 pub use undamped::{RIGID_BODY_TOLERANCE, RigidMode, UndampedModes, undamped, undamped_of};
