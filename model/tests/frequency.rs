@@ -197,3 +197,69 @@ fn deep_roll_off_keeps_its_digits_on_the_second_order_path() {
     assert!(reference.abs() > 0.0 && reference.is_finite());
     assert!(rel < 1e-13, "second-order path: {rel:e}");
 }
+
+/// A damped fixed-free chain of 100 unit masses on 1e4 N/m springs (Rayleigh
+/// damping 0.1 M + 1e-4 K, every mode damped), force on the last mass to
+/// the first mass's displacement: regular at every frequency up to past the
+/// chain's cut-off 200 rad/s. The pivots of the Hessenberg elimination were
+/// once judged against a bound that grew by up to 2 a step, and 32
+/// frequencies from 138 to 185 rad/s came out singular.
+#[test]
+fn a_long_damped_chain_is_regular_across_its_pass_band() {
+    let n = 100;
+    let (mass, k, alpha, beta) = (1.0, 1.0e4, 0.1, 1e-4);
+    let stiffness = DMatrix::from_fn(n, n, |i, j| match (i == j, i.abs_diff(j) == 1) {
+        (true, _) if i + 1 == n => k,
+        (true, _) => 2.0 * k,
+        (false, true) => -k,
+        _ => 0.0,
+    });
+    let damping = DMatrix::from_diagonal_element(n, n, alpha * mass) + &stiffness * beta;
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    a.view_mut((0, n), (n, n)).fill_with_identity();
+    a.view_mut((n, 0), (n, n)).copy_from(&(-&stiffness / mass));
+    a.view_mut((n, n), (n, n)).copy_from(&(-&damping / mass));
+    let mut b = DMatrix::zeros(2 * n, 1);
+    b[(2 * n - 1, 0)] = 1.0 / mass;
+    let mut c = DMatrix::zeros(1, 2 * n);
+    c[(0, 0)] = 1.0;
+    let sys = StateSpace::new(a.clone(), b.clone(), c.clone(), DMatrix::zeros(1, 1)).unwrap();
+    let omega: Vec<f64> = (0..1000)
+        .map(|i| 10f64.powf(-1.0 + 4.0 * i as f64 / 999.0))
+        .collect();
+    let response = sys.frequency_response(&omega).unwrap();
+    // against a dense complex solve of (jw I - A) x = B at frequencies of the
+    // pass band, where the first mass's response is not lost in that solve's
+    // rounding (beyond the cut-off it is 1e-22 of the other states')
+    for &i in &[0, 500, 785, 790, 800, 810, 816] {
+        let s = Complex::new(0.0, omega[i]);
+        let z = DMatrix::from_fn(2 * n, 2 * n, |r, q| {
+            let d = if r == q { s } else { Complex::new(0.0, 0.0) };
+            d - Complex::new(a[(r, q)], 0.0)
+        });
+        let x = z.lu().solve(&b.map(|v| Complex::new(v, 0.0))).unwrap();
+        let expected = x[0];
+        let got = response.at(i)[(0, 0)];
+        assert!(
+            (got - expected).norm() <= 1e-8 * expected.norm(),
+            "{i}: {got} vs {expected}"
+        );
+    }
+    // the second-order path (complex LU of K - w^2 M + jw C) on the same chain
+    let mut fu = DMatrix::zeros(n, 1);
+    fu[(n - 1, 0)] = 1.0;
+    let mut out = OutputMap::zeros(1, n, 0, 1);
+    out.q[(0, 0)] = 1.0;
+    let chain = SecondOrderSystem::new(DMatrix::identity(n, n) * mass, damping, stiffness)
+        .and_then(|s| s.with_force_inputs(["f"], fu))
+        .and_then(|s| s.with_outputs(["x1"], out))
+        .unwrap();
+    let direct = chain.frequency_response(&omega).unwrap();
+    for i in [0, 500, 785, 790, 800, 810, 816] {
+        let (got, expected) = (direct.at(i)[(0, 0)], response.at(i)[(0, 0)]);
+        assert!(
+            (got - expected).norm() <= 1e-8 * expected.norm(),
+            "{i}: {got} vs {expected}"
+        );
+    }
+}

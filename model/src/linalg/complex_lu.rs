@@ -84,12 +84,12 @@ impl ComplexLu {
         let a = &mut self.a;
         let tiny = RESIDUAL * n as f64 * f64::EPSILON;
         for k in 0..n {
-            // the largest |re| + |im| in column k at or below the diagonal
+            // the largest modulus in column k at or below the diagonal, so
+            // that every multiplier has |l| <= 1 (see the scales below)
             let mut p = k;
             let mut best = -1.0;
             for i in k..n {
-                let v = a[i * n + k];
-                let size = v.re.abs() + v.im.abs();
+                let size = a[i * n + k].norm_sqr();
                 if size > best {
                     best = size;
                     p = i;
@@ -122,8 +122,11 @@ impl ComplexLu {
                 if l.re == 0.0 && l.im == 0.0 {
                     continue; // the sparse rows of a lumped model
                 }
-                // |re| + |im| bounds |l| within a factor sqrt 2, without hypot
-                self.scales[i] = self.scales[i].max((l.re.abs() + l.im.abs()) * self.scales[k]);
+                // |l| <= 1 by the choice of pivot, and min(|re| + |im|, 1)
+                // bounds it without hypot; |re| + |im| alone could exceed 1
+                // and compound along a chain (4e15 after 190 rows of 5e2)
+                let size = (l.re.abs() + l.im.abs()).min(1.0);
+                self.scales[i] = self.scales[i].max(size * self.scales[k]);
                 let (upper, lower) = a.split_at_mut(i * n);
                 let row_k = &upper[k * n + k + 1..k * n + n];
                 for (target, u) in lower[k + 1..n].iter_mut().zip(row_k) {

@@ -240,7 +240,7 @@ impl HessenbergForm {
                 None
             };
             let sub = next.map_or(0.0, |next| -next[k]);
-            if let Some(next) = next.filter(|_| sub.abs() > ak_re.abs() + ak_im.abs()) {
+            if let Some(next) = next.filter(|_| sub.abs() > ak_re.hypot(ak_im)) {
                 // the next row of sI - H is row k of U: -H[k + 1, j], plus s
                 // at j = k + 1; its right-hand side is B~[k + 1, :]
                 if sub.abs() <= floor * row(k + 1) || sub.is_nan() {
@@ -268,7 +268,7 @@ impl HessenbergForm {
                 }
                 // the row being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
-                scale = scale.max((l_re.abs() + l_im.abs()) * row(k + 1));
+                scale = scale.max(l_re.hypot(l_im) * row(k + 1));
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -313,7 +313,7 @@ impl HessenbergForm {
                 }
                 let Some(next) = next else { break };
                 let (l_re, l_im) = divide(sub, 0.0, ak_re, ak_im);
-                scale = row(k + 1).max((l_re.abs() + l_im.abs()) * scale);
+                scale = row(k + 1).max(l_re.hypot(l_im) * scale);
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -349,7 +349,11 @@ impl HessenbergForm {
         let w = work;
         let size_s = s.re.abs() + s.im.abs();
         let row_size = |i: usize| self.row_sums[i] + size_s;
-        // the size of the terms of the row being eliminated
+        // the size of the terms of the row being eliminated. The pivot is the
+        // entry of larger modulus, so every multiplier has |l| <= 1 and the
+        // bound does not grow along the elimination (with |re| + |im| in
+        // place of the modulus it could grow by up to 2 a step: 4e15 after
+        // 190 steps of a 200-state chain, where the rows are 5e2).
         let mut scale = row_size(0);
         self.start_elimination(s, w);
         for k in 0..n - 1 {
@@ -359,12 +363,12 @@ impl HessenbergForm {
             let sub = -next[k];
             let (ak_re, ak_im) = (w.a_re[k], w.a_im[k]);
             let row = k * n;
-            if sub.abs() > ak_re.abs() + ak_im.abs() {
+            if sub.abs() > ak_re.hypot(ak_im) {
                 // pivot on the next row: it becomes row k of U, and the row
                 // being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
                 w.u_scale[k] = row_size(k + 1);
-                scale = scale.max((l_re.abs() + l_im.abs()) * row_size(k + 1));
+                scale = scale.max(l_re.hypot(l_im) * row_size(k + 1));
                 for (u, &v) in w.u_re[row + k..row + n].iter_mut().zip(&next[k..]) {
                     *u = -v;
                 }
@@ -393,7 +397,7 @@ impl HessenbergForm {
                     (0.0, 0.0) // both zero: singular, reported below
                 };
                 w.u_scale[k] = scale;
-                scale = row_size(k + 1).max((l_re.abs() + l_im.abs()) * scale);
+                scale = row_size(k + 1).max(l_re.hypot(l_im) * scale);
                 w.u_re[row + k..row + n].copy_from_slice(&w.a_re[k..n]);
                 w.u_im[row + k..row + n].copy_from_slice(&w.a_im[k..n]);
                 let (u_re, u_im) = (&w.u_re[row..row + n], &w.u_im[row..row + n]);
