@@ -28,9 +28,11 @@ TOLERANCES = {
     "peak_time": (0.0, 1e-9),
     # settling time: the last sample outside the band may move by one sample
     "settling_time": (0.0, 0.0011),
-    # W6: SLSQP and the augmented Lagrangian stop at their own tolerances
+    # W6: SLSQP and lumped's SQP stop at their own tolerances; lumped's
+    # design::RideRms picks the coarsest rule within RIDE_TOLERANCE = 1e-6 of
+    # the adaptive ride_rms, the Python side integrates on a fixed finer rule
     "seat_opt": (1e-6, 0.0),
-    "seat_aw": (1e-9, 0.0),
+    "seat_aw": (1e-6, 0.0),
     # C1: both sides integrate the same PSD to better than 1e-8
     "ride_rms": (1e-6, 0.0),
     # C2: scipy's bilinear transform warps 31 Hz by (pi f/fs)^2/3 = 3e-3 at 1 kHz;

@@ -298,10 +298,10 @@ def w5_check(out):
 
 
 # ---------------------------------------------------------------- W6
-# Seat optimisation (examples/comfort/seat.rs): minimise the Wk-weighted r.m.s.
+# Seat optimisation (lumped::design::Problem on the library side): minimise the Wk-weighted r.m.s.
 # head acceleration of the 9-DoF model (Table 3 with Kf/Cf interchanged) on an
 # ISO 8608 class-C road at 40 km/h over (ln k5, ln c5), r.m.s. seat travel
-# <= 50/3 mm, k5 in [5e3, 2e5], c5 in [50, 2e4]: the same quadrature nodes,
+# <= 50/3 mm, k5 in [5e3, 2e5], c5 in [50, 2e4]: level 3 of lumped's SpectralRule,
 # road PSD and Wk response as the Rust side, exact adjoint gradients in numpy,
 # scipy.optimize SLSQP (bounds and the inequality natively).
 
@@ -314,7 +314,7 @@ GL_W = np.array([0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1
 
 
 def seat_nodes(delay):
-    """Frequencies (Hz) and quadrature weights of the Rust side's fixed rule."""
+    """Frequencies (Hz) and weights of lumped's SpectralRule at level 3 (a fixed rule)."""
     band, low, high, steps, delay_step = (1e-4, 1e3), 0.1, 40.0, (0.5, 0.08, 0.5), 0.5
     max_width = delay_step / delay if delay > 0 else np.inf
     f, w = [], []
