@@ -141,15 +141,28 @@ impl std::fmt::Display for DampedModes {
     }
 }
 
-/// The modes of `a` with their shapes over the states `names`.
+/// The modes of `a` with their shapes over the states `names`: `a` is
+/// reduced once to Hessenberg form `H = Q' A Q`, each eigenvector found on
+/// `H` in `O(n^2)` and mapped back by `Q`.
 pub(super) fn with_shapes(
     a: &DMatrix<f64>,
     modes: Vec<DampedMode>,
     names: Vec<String>,
 ) -> Result<DampedModes> {
+    if a.is_empty() {
+        // no states, no modes (nalgebra's Hessenberg form refuses 0 x 0)
+        return Ok(DampedModes {
+            modes,
+            shapes: Vec::new(),
+            names,
+        });
+    }
+    let hessenberg = a.clone().hessenberg();
+    let (q, h) = (hessenberg.q(), hessenberg.h());
+    let q = q.map(|x| Complex::new(x, 0.0));
     let shapes = modes
         .iter()
-        .map(|m| eigenvector(a, m.eigenvalue()))
+        .map(|m| eigenvector(&h, m.eigenvalue()).map(|y| normalized(&q * y)))
         .collect::<Result<Vec<_>>>()?;
     Ok(DampedModes {
         modes,
@@ -158,15 +171,17 @@ pub(super) fn with_shapes(
     })
 }
 
-/// The eigenvector of `a` for its computed eigenvalue `lambda`, by inverse
-/// iteration on `a - mu I` with `mu` a few rounding units off `lambda` (at
-/// `lambda` itself the factorization may meet an exact zero pivot).
-fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> Result<DVector<Complex<f64>>> {
-    let n = a.nrows();
-    let scale = a
+/// The eigenvector of the upper Hessenberg `h` for its computed eigenvalue
+/// `lambda`, by inverse iteration on `h - mu I` with `mu` a few rounding
+/// units off `lambda` (at `lambda` itself the factorization may meet an
+/// exact zero pivot).
+fn eigenvector(h: &DMatrix<f64>, lambda: Complex<f64>) -> Result<DVector<Complex<f64>>> {
+    let n = h.nrows();
+    let scale = h
         .iter()
         .fold(0.0_f64, |m, x| m.max(x.abs()))
         .max(lambda.norm());
+    let start = || DVector::from_fn(n, |i, _| Complex::new(1.0 + i as f64 / n as f64, 0.0));
     if scale == 0.0 {
         // the zero matrix: every unit vector is an eigenvector
         let mut v = DVector::from_element(n, Complex::new(0.0, 0.0));
@@ -175,36 +190,105 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> Result<DVector<Complex
         }
         return Ok(v);
     }
-    // start with no special relation to any eigenvector
-    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + i as f64 / n as f64, 0.0));
     for offset in [1e2, 1e5, 1e8] {
         let mu = lambda + Complex::new(1.0, 1.0) * (offset * f64::EPSILON * scale);
-        let shifted = DMatrix::from_fn(n, n, |i, j| {
-            Complex::new(a[(i, j)], 0.0) - if i == j { mu } else { Complex::new(0.0, 0.0) }
-        });
-        let lu = shifted.lu();
-        let mut solved = true;
-        for _ in 0..STEPS {
-            match lu.solve(&v) {
-                Some(x) if x.iter().all(|z| z.re.is_finite() && z.im.is_finite()) => {
-                    v = normalized(x);
-                }
-                _ => {
-                    solved = false;
-                    break;
-                }
+        let Some(lu) = HessenbergLu::new(h, mu) else {
+            continue;
+        };
+        // start with no special relation to any eigenvector
+        let mut v = start();
+        let solved = (0..STEPS).all(|_| match lu.solve(&v) {
+            Some(x) => {
+                v = normalized(x);
+                true
             }
-        }
+            None => false,
+        });
         if solved {
             return Ok(v);
         }
-        v = DVector::from_fn(n, |i, _| Complex::new(1.0 + i as f64 / n as f64, 0.0));
     }
     Err(Error::NoConvergence {
         algorithm: "inverse iteration for a damped mode shape",
         iterations: STEPS,
         residual: f64::INFINITY,
     })
+}
+
+/// `P (H - mu I) = L U` of an upper Hessenberg `H` by Gaussian elimination
+/// with partial pivoting between neighbouring rows: `O(n^2)`.
+struct HessenbergLu {
+    /// `U`, row-major, full rows (the entries left of the diagonal are zero).
+    u: Vec<Complex<f64>>,
+    /// At step `k`: whether rows `k` and `k + 1` were interchanged, and the
+    /// multiplier that eliminated the entry below the pivot.
+    steps: Vec<(bool, Complex<f64>)>,
+    n: usize,
+}
+
+impl HessenbergLu {
+    fn new(h: &DMatrix<f64>, mu: Complex<f64>) -> Option<Self> {
+        let n = h.nrows();
+        let zero = Complex::new(0.0, 0.0);
+        let row = |i: usize| -> Vec<Complex<f64>> {
+            (0..n)
+                .map(|j| Complex::new(h[(i, j)], 0.0) - if i == j { mu } else { zero })
+                .collect()
+        };
+        let mut u = vec![zero; n * n];
+        let mut steps = Vec::with_capacity(n.saturating_sub(1));
+        let mut pending = if n > 0 { row(0) } else { Vec::new() };
+        for k in 0..n.saturating_sub(1) {
+            let mut next = row(k + 1);
+            let swap = next[k].norm() > pending[k].norm();
+            if swap {
+                std::mem::swap(&mut pending, &mut next);
+            }
+            // `pending` is row k of U, `next` loses l of it
+            if pending[k] == zero {
+                return None;
+            }
+            let l = next[k] / pending[k];
+            for j in k..n {
+                let p = pending[j];
+                next[j] -= l * p;
+            }
+            u[k * n..(k + 1) * n].copy_from_slice(&pending);
+            steps.push((swap, l));
+            pending = next;
+        }
+        if n > 0 {
+            u[(n - 1) * n..].copy_from_slice(&pending);
+        }
+        Some(Self { u, steps, n })
+    }
+
+    /// `(H - mu I)^-1 b`, or `None` on a zero pivot or a non-finite result.
+    fn solve(&self, b: &DVector<Complex<f64>>) -> Option<DVector<Complex<f64>>> {
+        let n = self.n;
+        let mut y = b.clone();
+        for (k, &(swap, l)) in self.steps.iter().enumerate() {
+            if swap {
+                y.swap_rows(k, k + 1);
+            }
+            let top = y[k];
+            y[k + 1] -= l * top;
+        }
+        for i in (0..n).rev() {
+            let row = &self.u[i * n..(i + 1) * n];
+            let mut sum = y[i];
+            for j in i + 1..n {
+                sum -= row[j] * y[j];
+            }
+            if row[i] == Complex::new(0.0, 0.0) {
+                return None;
+            }
+            y[i] = sum / row[i];
+        }
+        y.iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite())
+            .then_some(y)
+    }
 }
 
 /// `x` divided by its entry of largest modulus, so that entry is 1.
@@ -268,6 +352,35 @@ mod tests {
             assert!((v[0] - Complex::new(1.0, 0.0)).norm() < 1e-12);
             assert!(v[1].norm() < 1e-6, "{}", v[1]);
             assert_eq!(shaped.dominant_name(i), Some("x"));
+        }
+    }
+
+    /// A damped chain of 40 masses (80 states, spread spectrum): every shape
+    /// found on the Hessenberg form is an eigenvector of `A` itself.
+    #[test]
+    fn shapes_of_a_long_chain_are_eigenvectors() {
+        let n = 40;
+        let k = DMatrix::from_fn(n, n, |i, j| match (i == j, i.abs_diff(j) == 1) {
+            (true, _) if i + 1 == n => 1e4,
+            (true, _) => 2e4,
+            (false, true) => -1e4,
+            _ => 0.0,
+        });
+        let c = DMatrix::identity(n, n) * 0.1 + &k * 1e-4;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&k));
+        a.view_mut((n, n), (n, n)).copy_from(&(-&c));
+        let modes = super::super::damped(&a).unwrap();
+        let names = (0..2 * n).map(|i| format!("x{i}")).collect();
+        let shaped = with_shapes(&a, modes, names).unwrap();
+        assert_eq!(shaped.len(), n);
+        let ac = a.map(|x| Complex::new(x, 0.0));
+        let norm = a.amax() * (2 * n) as f64;
+        for i in 0..n {
+            let (lambda, v) = (shaped[i].eigenvalue(), shaped.shape(i).unwrap());
+            let residual = (&ac * v - v * lambda).norm();
+            assert!(residual < 1e-12 * norm, "mode {i}: {residual:e}");
         }
     }
 }
