@@ -14,7 +14,7 @@ use nalgebra::{Complex, DMatrix};
 /// are above 5e13 `n eps`. A pivot just above the bound leaves `H` about
 /// `1 / (RESIDUAL n)` relative accuracy; a damping ratio of 1e-10 puts the
 /// pivot of its resonance near 2e5 `n eps`.
-const RESIDUAL: f64 = 1e3;
+pub(crate) const RESIDUAL: f64 = 1e3;
 
 /// A workspace for `P Z = L U` of an `n x n` complex matrix.
 #[derive(Debug, Clone)]

@@ -16,6 +16,7 @@
 //! guarded here, once, so that callers need not repeat the guards.
 
 pub(crate) mod balance;
+pub(crate) mod banded_lu;
 pub(crate) mod complex_lu;
 pub(crate) mod compression;
 pub(crate) mod const_solve;

@@ -4,6 +4,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::names::position;
+use super::second_order_form::SecondOrderForm;
 use crate::linalg::hessenberg_transfer::HessenbergForm;
 use crate::{Error, Result, StateSpace, check};
 
@@ -376,15 +377,36 @@ impl StateSpace {
     pub fn frequency_response(&self, omega: &[f64]) -> Result<FrequencyResponse> {
         self.checked()?;
         check::frequencies(omega)?;
-        let form = self.hessenberg_form();
-        let mut work = form.workspace();
-        let values = responses_at(omega, "sI - A", |w| {
-            let s = match self.ts {
-                Some(ts) => z_minus_one(w * ts),
-                None => Complex::new(0.0, w),
-            };
-            form.transfer(s, &mut work)
-        })?;
+        let second_order =
+            SecondOrderForm::detect(self).filter(|form| form.cheaper_than_hessenberg(omega.len()));
+        let values = match second_order {
+            Some(mut form) => {
+                // the Hessenberg form only for the frequencies the banded
+                // solve does not vouch for (singular ones among them)
+                let mut fallback = None;
+                responses_at(omega, "sI - A", |w| {
+                    form.transfer(w).or_else(|| {
+                        let (hessenberg, work) = fallback.get_or_insert_with(|| {
+                            let hessenberg = self.hessenberg_form();
+                            let work = hessenberg.workspace();
+                            (hessenberg, work)
+                        });
+                        hessenberg.transfer(Complex::new(0.0, w), work)
+                    })
+                })?
+            }
+            None => {
+                let form = self.hessenberg_form();
+                let mut work = form.workspace();
+                responses_at(omega, "sI - A", |w| {
+                    let s = match self.ts {
+                        Some(ts) => z_minus_one(w * ts),
+                        None => Complex::new(0.0, w),
+                    };
+                    form.transfer(s, &mut work)
+                })?
+            }
+        };
         Ok(FrequencyResponse::new(
             omega.to_vec(),
             values,

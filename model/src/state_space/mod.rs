@@ -12,6 +12,7 @@ mod interconnect;
 mod margins;
 pub(crate) mod names;
 mod norms;
+mod second_order_form;
 mod transform;
 mod zeros;
 

@@ -1,0 +1,298 @@
+//! LU factorization with partial pivoting of a banded complex matrix in a
+//! preallocated buffer, for loops that factor one dynamic stiffness per
+//! frequency: `O(n b^2)` operations a factorization and `O(n b)` a solve
+//! for `b` diagonals, where the dense [`ComplexLu`](super::complex_lu::ComplexLu)
+//! takes `O(n^3)` and `O(n^2)` (Golub & Van Loan, *Matrix Computations*,
+//! 4th ed., Algorithm 4.3.5; the storage and the row interchanges of
+//! LAPACK's `zgbtrf`). A chain of masses has `b = 3`.
+//!
+//! The pivots and the singularity test are those of `ComplexLu`: the
+//! largest modulus in the column, and a pivot not above `RESIDUAL n eps`
+//! of the size of its row's terms means singular to working precision.
+//! With `p` lower and `q` upper diagonals the rows of `U` have `p + q`
+//! entries right of the diagonal (the interchanges bring up rows that
+//! reach `p` further); nothing else fills.
+
+use nalgebra::{Complex, DMatrix};
+
+use super::complex_lu::RESIDUAL;
+
+/// The lower and upper bandwidths of the common exact zero pattern of
+/// `matrices` (square, all `n x n`): the largest `i - j` and `j - i` of a
+/// nonzero entry `(i, j)` of any of them.
+pub(crate) fn bandwidths(matrices: &[&DMatrix<f64>]) -> (usize, usize) {
+    let (mut lower, mut upper) = (0, 0);
+    for m in matrices {
+        for j in 0..m.ncols() {
+            for (i, v) in m.column(j).iter().enumerate() {
+                if *v != 0.0 {
+                    if i > j {
+                        lower = lower.max(i - j);
+                    } else {
+                        upper = upper.max(j - i);
+                    }
+                }
+            }
+        }
+    }
+    (lower, upper)
+}
+
+/// Floating-point operations of one set-up and factorization, and of one
+/// solve, of an `n x n` matrix with `lower` and `upper` diagonals, counted
+/// as the loops below run them (a complex multiply-add is 8, a division
+/// 12): the estimate callers weigh against a dense or Hessenberg evaluation.
+pub(crate) fn flops(n: usize, lower: usize, upper: usize) -> (f64, f64) {
+    let (lower, upper) = (
+        lower.min(n.saturating_sub(1)),
+        upper.min(n.saturating_sub(1)),
+    );
+    let (mut factor, mut solve) = (n * (2 * lower + upper + 1) * 6, 0);
+    for k in 0..n {
+        let rest = n - 1 - k;
+        let (rows, columns) = (lower.min(rest), (lower + upper).min(rest));
+        // the pivot search, the reciprocal, then the row updates
+        factor += (rows + 1) * 6 + 12 + rows * (8 + columns * 8);
+        solve += (rows + columns) * 8 + 12;
+    }
+    (factor as f64, solve as f64)
+}
+
+/// A workspace for `P Z = L U` of an `n x n` complex matrix with `lower`
+/// diagonals below the main one and `upper` above it.
+#[derive(Debug, Clone)]
+pub(crate) struct BandedLu {
+    n: usize,
+    lower: usize,
+    upper: usize,
+    /// Entries of a row: columns `i - lower ..= i + lower + upper` of row `i`.
+    width: usize,
+    /// Row `i`, column `j` at `i * width + j + lower - i`: `Z` before
+    /// [`factor`](Self::factor), then the multipliers of `L` (left of the
+    /// diagonal, in the row they eliminated) and `U` (on and right of it).
+    a: Vec<Complex<f64>>,
+    /// Row interchanged with row `k` at step `k`.
+    pivots: Vec<usize>,
+    /// Size of the terms each row of `Z` was summed from, then of the
+    /// eliminated rows (as in `ComplexLu`).
+    scales: Vec<f64>,
+}
+
+impl BandedLu {
+    /// A zero workspace.
+    pub(crate) fn new(n: usize, lower: usize, upper: usize) -> Self {
+        let (lower, upper) = (
+            lower.min(n.saturating_sub(1)),
+            upper.min(n.saturating_sub(1)),
+        );
+        let width = 2 * lower + upper + 1;
+        Self {
+            n,
+            lower,
+            upper,
+            width,
+            a: vec![Complex::new(0.0, 0.0); n * width],
+            pivots: vec![0; n],
+            scales: vec![0.0; n],
+        }
+    }
+
+    /// The order `n`.
+    pub(crate) fn order(&self) -> usize {
+        self.n
+    }
+
+    /// The lower and upper bandwidths (at most `n - 1` each).
+    pub(crate) fn bandwidths(&self) -> (usize, usize) {
+        (self.lower, self.upper)
+    }
+
+    /// Index of entry `(i, j)` in [`a`](Self::a).
+    fn at(&self, i: usize, j: usize) -> usize {
+        i * self.width + j + self.lower - i
+    }
+
+    /// The entries of `matrix` (`n x n`, zero outside the band) in the
+    /// layout of the factors, for [`set_dynamic_stiffness`](Self::set_dynamic_stiffness).
+    pub(crate) fn gather(&self, matrix: &DMatrix<f64>) -> Vec<f64> {
+        let mut band = vec![0.0; self.a.len()];
+        for i in 0..self.n {
+            for j in self.band(i) {
+                band[self.at(i, j)] = matrix[(i, j)];
+            }
+        }
+        band
+    }
+
+    /// The columns of row `i` inside the band of `Z`.
+    fn band(&self, i: usize) -> std::ops::RangeInclusive<usize> {
+        i.saturating_sub(self.lower)..=(i + self.upper).min(self.n - 1)
+    }
+
+    /// Sets the matrix to `Z = K - w^2 M + j w C` from `K`, `M` and `C`
+    /// [gathered](Self::gather), and each row's scale `max_j |K_ij| + w^2
+    /// |M_ij| + w |C_ij|`: the size of the terms it is summed from, not of
+    /// its entries (as `ComplexLu::set_dynamic_stiffness`: at an undamped
+    /// resonance the entries cancel to their rounding residual, which must
+    /// not count as regular).
+    pub(crate) fn set_dynamic_stiffness(&mut self, w: f64, k: &[f64], m: &[f64], c: &[f64]) {
+        let w2 = w * w;
+        // the fill columns of the rows are zero in the gathered matrices
+        for (((z, k), m), c) in self.a.iter_mut().zip(k).zip(m).zip(c) {
+            *z = Complex::new(k - w2 * m, w * c);
+        }
+        let width = self.width;
+        for (i, scale) in self.scales.iter_mut().enumerate() {
+            let row = i * width..(i + 1) * width;
+            *scale = k[row.clone()]
+                .iter()
+                .zip(&m[row.clone()])
+                .zip(&c[row])
+                .fold(0.0_f64, |big, ((k, m), c)| {
+                    big.max(k.abs() + w2 * m.abs() + w * c.abs())
+                });
+        }
+    }
+
+    /// Factors the matrix in place; `false` when a pivot of `U` is not
+    /// finite or not above `RESIDUAL n eps` times the size of its row's
+    /// terms (singular to working precision), the test of `ComplexLu`.
+    pub(crate) fn factor(&mut self) -> bool {
+        let (n, lower, reach) = (self.n, self.lower, self.lower + self.upper);
+        let tiny = RESIDUAL * n as f64 * f64::EPSILON;
+        for k in 0..n {
+            let last_row = (k + lower).min(n - 1);
+            let last_column = (k + reach).min(n - 1);
+            let p = self.pivot_row(k, last_row);
+            self.pivots[k] = p;
+            if p != k {
+                for j in k..=last_column {
+                    let (x, y) = (self.at(k, j), self.at(p, j));
+                    self.a.swap(x, y);
+                }
+                self.scales.swap(k, p);
+            }
+            let pivot = self.a[self.at(k, k)];
+            if !regular(pivot, tiny * self.scales[k]) {
+                return false;
+            }
+            let inverse = divide(Complex::new(1.0, 0.0), pivot);
+            let (row_k, columns) = (self.at(k, k + 1), last_column - k);
+            for i in k + 1..=last_row {
+                let at = self.at(i, k);
+                let l = self.a[at] * inverse;
+                self.a[at] = l;
+                if l.re == 0.0 && l.im == 0.0 {
+                    continue;
+                }
+                // |l| <= 1 by the choice of pivot, and min(|re| + |im|, 1)
+                // bounds it without a square root (see ComplexLu::factor)
+                let size = (l.re.abs() + l.im.abs()).min(1.0);
+                self.scales[i] = self.scales[i].max(size * self.scales[k]);
+                let (upper, rows) = self.a.split_at_mut(i * self.width);
+                let source = &upper[row_k..row_k + columns];
+                let target = &mut rows[at - i * self.width + 1..][..columns];
+                for (t, u) in target.iter_mut().zip(source) {
+                    *t -= l * u;
+                }
+            }
+        }
+        true
+    }
+
+    /// The row of `k ..= last` with the largest modulus in column `k` (the
+    /// first of equals): squared moduli, of the entries scaled by a power
+    /// of two when squaring them could over- or underflow.
+    fn pivot_row(&self, k: usize, last: usize) -> usize {
+        let entry = |i: usize| self.a[self.at(i, k)];
+        let big = (k..=last)
+            .map(|i| entry(i).re.abs().max(entry(i).im.abs()))
+            .fold(0.0_f64, f64::max);
+        let factor = if (1e-150..1e150).contains(&big) {
+            1.0
+        } else {
+            super::power_of_two_near(big).recip()
+        };
+        let mut best = (k, -1.0);
+        for i in k..=last {
+            let size = (entry(i) * factor).norm_sqr();
+            if size > best.1 {
+                best = (i, size);
+            }
+        }
+        best.0
+    }
+
+    /// Overwrites `b` with `Z^-1 b` from the factors.
+    pub(crate) fn solve(&self, b: &mut [Complex<f64>]) {
+        let (n, lower, reach) = (self.n, self.lower, self.lower + self.upper);
+        for k in 0..n {
+            b.swap(k, self.pivots[k]);
+            let x = b[k];
+            for i in k + 1..=(k + lower).min(n - 1) {
+                b[i] -= self.a[self.at(i, k)] * x;
+            }
+        }
+        for i in (0..n).rev() {
+            let last = (i + reach).min(n - 1);
+            let row = &self.a[self.at(i, i)..=self.at(i, last)];
+            let s: Complex<f64> = row[1..]
+                .iter()
+                .zip(&b[i + 1..=last])
+                .map(|(u, x)| u * x)
+                .sum();
+            b[i] = divide(b[i] - s, row[0]);
+        }
+    }
+
+    /// Overwrites `c` with `Z^-T c` (the plain transpose) from the factors:
+    /// `U^T t = c` forward, then the eliminations transposed, last first.
+    pub(crate) fn solve_transpose(&self, c: &mut [Complex<f64>]) {
+        let (n, lower, reach) = (self.n, self.lower, self.lower + self.upper);
+        for i in 0..n {
+            let x = divide(c[i], self.a[self.at(i, i)]);
+            c[i] = x;
+            let last = (i + reach).min(n - 1);
+            let row = &self.a[self.at(i, i) + 1..=self.at(i, last)];
+            for (t, u) in c[i + 1..=last].iter_mut().zip(row) {
+                *t -= u * x;
+            }
+        }
+        for k in (0..n).rev() {
+            let mut s = Complex::new(0.0, 0.0);
+            for i in k + 1..=(k + lower).min(n - 1) {
+                s += self.a[self.at(i, k)] * c[i];
+            }
+            c[k] -= s;
+            c.swap(k, self.pivots[k]);
+        }
+    }
+}
+
+/// Whether `|pivot| > bound`, finite: the modulus is bounded by
+/// `max(|re|, |im|)` below and `|re| + |im|` above, and formed only between.
+fn regular(pivot: Complex<f64>, bound: f64) -> bool {
+    let (re, im) = (pivot.re.abs(), pivot.im.abs());
+    let low = re.max(im);
+    if !(low <= f64::MAX) {
+        return false; // infinite or NaN
+    }
+    if low > bound {
+        return true;
+    }
+    re + im > bound && pivot.norm() > bound
+}
+
+/// `a / b` by Smith's algorithm, which does not square `b` (no overflow or
+/// underflow for entries beyond `1e154`).
+fn divide(a: Complex<f64>, b: Complex<f64>) -> Complex<f64> {
+    if b.re.abs() >= b.im.abs() {
+        let r = b.im / b.re;
+        let d = b.re + b.im * r;
+        Complex::new((a.re + a.im * r) / d, (a.im - a.re * r) / d)
+    } else {
+        let r = b.re / b.im;
+        let d = b.re * r + b.im;
+        Complex::new((a.re * r + a.im) / d, (a.im * r - a.re) / d)
+    }
+}
