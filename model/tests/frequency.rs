@@ -156,7 +156,8 @@ fn an_undamped_mode_on_a_frequency_is_an_error_at_every_scale() {
 /// reference is the tridiagonal solve of `K - w^2 M` by forward
 /// elimination, exact to a few ulps here because every pivot is
 /// `-w^2 + 2` against couplings of 1. The second-order path keeps the
-/// digits; the state-space path does not (its error is printed).
+/// digits, and so does the physical realization (its `A = [0 I; -K -C]`
+/// is solved on the coordinates, see `StateSpace::frequency_response`).
 #[test]
 fn deep_roll_off_keeps_its_digits_on_the_second_order_path() {
     let (n, w) = (40, 1000.0_f64);
@@ -190,12 +191,11 @@ fn deep_roll_off_keeps_its_digits_on_the_second_order_path() {
     let ss = chain
         .physical()
         .and_then(|p| p.frequency_response(&[w]))
-        .map(|fr| (fr.at(0)[(0, 0)] - Complex::new(reference, 0.0)).norm() / reference.abs());
-    println!(
-        "chain 40 at {w} rad/s: transfer {reference:e}, second order {rel:e}, state space {ss:?}"
-    );
+        .map(|fr| (fr.at(0)[(0, 0)] - Complex::new(reference, 0.0)).norm() / reference.abs())
+        .expect("regular");
     assert!(reference.abs() > 0.0 && reference.is_finite());
     assert!(rel < 1e-13, "second-order path: {rel:e}");
+    assert!(ss < 1e-13, "physical realization: {ss:e}");
 }
 
 /// A damped fixed-free chain of 100 unit masses on 1e4 N/m springs (Rayleigh

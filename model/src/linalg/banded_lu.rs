@@ -296,3 +296,175 @@ fn divide(a: Complex<f64>, b: Complex<f64>) -> Complex<f64> {
         Complex::new((a.re * r + a.im) / d, (a.im * r - a.re) / d)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector};
+
+    use super::*;
+    use crate::linalg::complex_lu::ComplexLu;
+
+    fn c(re: f64, im: f64) -> Complex<f64> {
+        Complex::new(re, im)
+    }
+
+    /// Deterministic banded `K`, `M`, `C` whose dynamic stiffness needs row
+    /// interchanges at `w = 1.3` (small diagonal, large couplings).
+    fn banded(n: usize, lower: usize, upper: usize) -> [DMatrix<f64>; 3] {
+        let entry = |seed: f64, i: usize, j: usize| {
+            let inside = j + lower >= i && j <= i + upper;
+            let t = (i * 7 + j * 3) as f64 + seed;
+            if inside {
+                (t * 0.37).sin() * if i == j { 0.3 } else { 1.0 }
+            } else {
+                0.0
+            }
+        };
+        [
+            DMatrix::from_fn(n, n, |i, j| entry(0.0, i, j)),
+            DMatrix::from_fn(n, n, |i, j| entry(1.0, i, j)),
+            DMatrix::from_fn(n, n, |i, j| entry(2.0, i, j)),
+        ]
+    }
+
+    fn dense_z(kmc: &[DMatrix<f64>; 3], w: f64) -> DMatrix<Complex<f64>> {
+        let [k, m, cm] = kmc;
+        DMatrix::from_fn(k.nrows(), k.ncols(), |i, j| {
+            c(k[(i, j)] - w * w * m[(i, j)], w * cm[(i, j)])
+        })
+    }
+
+    #[test]
+    fn bandwidths_are_those_of_the_common_zero_pattern() {
+        for (lower, upper) in [(0, 0), (1, 1), (2, 1), (0, 3), (3, 2)] {
+            let kmc = banded(8, lower, upper);
+            assert_eq!(bandwidths(&[&kmc[0], &kmc[1], &kmc[2]]), (lower, upper));
+        }
+        let mut k = DMatrix::zeros(5, 5);
+        k[(4, 1)] = -1e-300;
+        assert_eq!(bandwidths(&[&k, &DMatrix::identity(5, 5)]), (3, 0));
+    }
+
+    /// Solves and transposed solves agree with a dense LU (nalgebra) to
+    /// rounding, for bandwidths 0 to 3 either side with row interchanges,
+    /// and with `ComplexLu` (the same pivots; the reciprocals differ in
+    /// their last bits).
+    #[test]
+    fn solves_like_a_dense_lu_with_interchanges() {
+        let w = 1.3;
+        for n in [1, 2, 3, 7, 16] {
+            for (lower, upper) in [(0, 0), (1, 1), (2, 1), (1, 2), (0, 3), (3, 0), (3, 3)] {
+                let kmc = banded(n, lower, upper);
+                let z = dense_z(&kmc, w);
+                let mut lu = BandedLu::new(n, lower, upper);
+                let [k, m, cm] = &kmc;
+                let (k, m, cm) = (lu.gather(k), lu.gather(m), lu.gather(cm));
+                lu.set_dynamic_stiffness(w, &k, &m, &cm);
+                assert!(lu.factor(), "n {n} ({lower}, {upper}): called singular");
+                let b: Vec<Complex<f64>> = (0..n).map(|i| c(1.0 + i as f64, -0.5)).collect();
+                let bv = DVector::from_vec(b.clone());
+                let mut x = b.clone();
+                lu.solve(&mut x);
+                let x = DVector::from_vec(x);
+                let r = &z * &x - &bv;
+                assert!(
+                    r.norm() <= 1e-13 * z.norm() * x.norm(),
+                    "n {n}: {}",
+                    r.norm()
+                );
+                let mut y = b.clone();
+                lu.solve_transpose(&mut y);
+                let y = DVector::from_vec(y);
+                let r = z.transpose() * &y - &bv;
+                assert!(
+                    r.norm() <= 1e-13 * z.norm() * y.norm(),
+                    "n {n}: {}",
+                    r.norm()
+                );
+                if (lower, upper) == (1, 1) {
+                    let mut dense = ComplexLu::new(n);
+                    let [k, m, cm] = &kmc;
+                    dense.set_dynamic_stiffness(w, |i, j| (k[(i, j)], m[(i, j)], cm[(i, j)]));
+                    assert!(dense.factor());
+                    let mut want = b.clone();
+                    dense.solve(&mut want);
+                    for (got, want) in x.iter().zip(&want) {
+                        assert!(
+                            (got - want).norm() <= 1e-13 * want.norm(),
+                            "{got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The undamped chain `K - w^2 I` at the double nearest a natural
+    /// frequency is refused as by `ComplexLu`; a hair away it is regular.
+    #[test]
+    fn a_singular_matrix_is_refused_as_by_the_dense_lu() {
+        let n = 6;
+        let k = DMatrix::from_fn(n, n, |i, j| match (i == j, i.abs_diff(j) == 1) {
+            (true, _) if i + 1 == n => 1.0,
+            (true, _) => 2.0,
+            (false, true) => -1.0,
+            _ => 0.0,
+        });
+        let (m, zero) = (DMatrix::identity(n, n), DMatrix::zeros(n, n));
+        let natural = 2.0 * (std::f64::consts::PI / f64::from(4 * n as u32 + 2)).sin();
+        let mut lu = BandedLu::new(n, 1, 1);
+        let (kb, mb, cb) = (lu.gather(&k), lu.gather(&m), lu.gather(&zero));
+        let mut dense = ComplexLu::new(n);
+        for (w, regular) in [(natural, false), (natural * (1.0 + 1e-9), true)] {
+            lu.set_dynamic_stiffness(w, &kb, &mb, &cb);
+            dense.set_dynamic_stiffness(w, |i, j| (k[(i, j)], m[(i, j)], 0.0));
+            assert_eq!((lu.factor(), dense.factor()), (regular, regular), "{w}");
+        }
+        let mut nan = BandedLu::new(1, 0, 0);
+        nan.set_dynamic_stiffness(1.0, &[f64::NAN], &[0.0], &[0.0]);
+        assert!(!nan.factor());
+    }
+
+    /// Rows of 1e-150 and 1e150 (a gram coupled to a tonne, exaggerated) and
+    /// entries beyond the range where squared moduli are finite: regular,
+    /// and solved exactly.
+    #[test]
+    fn regular_matrices_at_extreme_scales_are_solved() {
+        for (small, big) in [(1e-150, 1e150), (1e-300, 1e-300), (1e300, 1e300)] {
+            let mut lu = BandedLu::new(2, 1, 1);
+            // Z = [[2 small, small], [big, 3 big]] + j [[small, 0], [0, -2 big]]
+            let k = DMatrix::from_row_slice(2, 2, &[2.0 * small, small, big, 3.0 * big]);
+            let cm = DMatrix::from_row_slice(2, 2, &[small, 0.0, 0.0, -2.0 * big]);
+            let (k, cm, m) = (
+                lu.gather(&k),
+                lu.gather(&cm),
+                lu.gather(&DMatrix::zeros(2, 2)),
+            );
+            lu.set_dynamic_stiffness(1.0, &k, &m, &cm);
+            assert!(lu.factor(), "({small:e}, {big:e}): called singular");
+            let mut x = [c(small, 0.0), c(big, 0.0)];
+            lu.solve(&mut x);
+            // [[2 + j, 1], [1, 3 - 2j]] x = [1, 1]
+            let det = c(2.0, 1.0) * c(3.0, -2.0) - 1.0;
+            let want = [(c(3.0, -2.0) - 1.0) / det, (c(2.0, 1.0) - 1.0) / det];
+            for (got, want) in x.iter().zip(&want) {
+                assert!(
+                    (got - want).norm() <= 1e-14 * want.norm(),
+                    "{got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_tridiagonal_solve_costs_a_few_operations_a_row() {
+        let (factor, solve) = flops(100, 1, 1);
+        assert!(
+            factor < 100.0 * 80.0 && solve < 100.0 * 40.0,
+            "{factor} {solve}"
+        );
+        // a full band costs the dense n^3 / 3 multiply-adds and more
+        let (factor, _) = flops(20, 19, 19);
+        assert!(factor > 8.0 * 20f64.powi(3) / 3.0);
+    }
+}

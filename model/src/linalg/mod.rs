@@ -1,7 +1,7 @@
 //! Dense linear algebra shared by the analyses, one concern a module:
 //! norms and a conditioned linear solve here; `balance` (power-of-two
 //! balancing), `complex_lu` (LU of a small complex matrix in a reused
-//! buffer), `eigen` (eigenvalues from the Hessenberg form),
+//! buffer), `banded_lu` (the same for a banded complex matrix), `eigen` (eigenvalues from the Hessenberg form),
 //! `compression` (rank-revealing one-sided Jacobi compressions), `expm`
 //! (the matrix exponential), `inverse` (in-place Gauss-Jordan inversion),
 //! `lyapunov` (continuous and discrete Lyapunov

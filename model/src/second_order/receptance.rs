@@ -17,12 +17,16 @@
 //! damper-coupled base motion, a force across a damper on a prescribed
 //! motion) is as exact as any other: the rate is `j omega W`, folded into
 //! the displacement column. `Z` is complex symmetric; it is factored once per
-//! frequency by LU with partial pivoting (`linalg::complex_lu`; `O(n^3)`, small next to the `2n`
-//! states of a realization for the model sizes of this crate).
+//! frequency by LU with partial pivoting: dense (`linalg::complex_lu`,
+//! `O(n^3)`, small next to the `2n` states of a realization for the model
+//! sizes of this crate), or banded (`linalg::banded_lu`, `O(n b^2)`) when
+//! `M`, `C` and `K` couple each coordinate only to its `b` neighbours, as
+//! in a chain.
 
 use nalgebra::{Complex, DMatrix};
 
 use super::checked::CheckedModel;
+use crate::linalg::banded_lu::{self, BandedLu};
 use crate::linalg::complex_lu::ComplexLu;
 use crate::state_space::frequency_response::{FrequencyResponse, responses_at};
 use crate::state_space::names::position;
@@ -43,7 +47,10 @@ pub(crate) fn frequency_response<S: SecondOrderModel + ?Sized>(
             reason: format!("omega[{k}] = {}: omega^2 M overflows", omega[k]),
         });
     }
-    let values = responses_at(omega, "K - w^2 M + j w C", |w| response_at(&checked, w))?;
+    let mut solver = Solver::new(&checked, omega.len());
+    let values = responses_at(omega, "K - w^2 M + j w C", |w| {
+        response_at(&checked, w, &mut solver)
+    })?;
     let inputs = checked
         .w_names
         .iter()
@@ -79,7 +86,7 @@ pub(crate) fn transmissibility<S: SecondOrderModel + ?Sized>(
 
 /// `p x (n_w + n_u)` response at one frequency, `None` when `Z` is singular
 /// to working precision.
-fn response_at(model: &CheckedModel, w: f64) -> Option<DMatrix<Complex<f64>>> {
+fn response_at(model: &CheckedModel, w: f64, solver: &mut Solver) -> Option<DMatrix<Complex<f64>>> {
     let n = model.n();
     let (n_w, n_u) = (model.kw.ncols(), model.fu.ncols());
     let w2 = w * w;
@@ -90,7 +97,7 @@ fn response_at(model: &CheckedModel, w: f64) -> Option<DMatrix<Complex<f64>>> {
             Complex::new(model.fu[(i, j - n_w)], 0.0)
         }
     });
-    let x = solve_checked(model, w, &rhs)?;
+    let x = solver.solve(model, w, &rhs)?;
     let out = &model.out;
     let p = out.n_outputs();
     let map = DMatrix::from_fn(p, n, |i, j| {
@@ -106,30 +113,81 @@ fn response_at(model: &CheckedModel, w: f64) -> Option<DMatrix<Complex<f64>>> {
     Some(map * x + direct)
 }
 
-/// `Z^-1 R` for `Z = K - w^2 M + j w C`, `None` when `Z` is singular to
-/// working precision (see [`ComplexLu::factor`]) or the solution is not
-/// finite.
-fn solve_checked(
-    model: &CheckedModel,
-    w: f64,
-    rhs: &DMatrix<Complex<f64>>,
-) -> Option<DMatrix<Complex<f64>>> {
-    let (k, m, c) = (&model.k, &model.m, &model.c);
-    let mut lu = ComplexLu::new(model.n());
-    lu.set_dynamic_stiffness(w, |i, j| (k[(i, j)], m[(i, j)], c[(i, j)]));
-    if !lu.factor() {
-        return None;
+/// The factorization of `Z = K - w^2 M + j w C` at each frequency: dense,
+/// or banded when `M`, `C` and `K` share a band narrow enough that the
+/// banded LU costs fewer operations (a chain: three diagonals). Both pivot
+/// on the largest modulus and judge a pivot against its row's terms alike.
+enum Solver {
+    Dense(ComplexLu),
+    Banded {
+        lu: BandedLu,
+        /// `K`, `M` and `C` gathered in the layout of the banded factors.
+        kmc: [Vec<f64>; 3],
+    },
+}
+
+impl Solver {
+    /// The cheaper factorization for `frequencies` evaluations of `model`.
+    fn new(model: &CheckedModel, frequencies: usize) -> Self {
+        let n = model.n();
+        let (lower, upper) = banded_lu::bandwidths(&[&model.k, &model.m, &model.c]);
+        let (factor, solve) = banded_lu::flops(n, lower, upper);
+        let columns = (model.kw.ncols() + model.fu.ncols()) as f64;
+        let nf = n as f64;
+        // the dense loops: n^3 / 3 complex multiply-adds, n^2 a solve
+        let dense = 8.0 * nf.powi(3) / 3.0 + nf * nf * 6.0 + columns * 8.0 * nf * nf;
+        if frequencies == 0 || factor + columns * solve >= dense {
+            return Self::Dense(ComplexLu::new(n));
+        }
+        let lu = BandedLu::new(n, lower, upper);
+        let kmc = [
+            lu.gather(&model.k),
+            lu.gather(&model.m),
+            lu.gather(&model.c),
+        ];
+        Self::Banded { lu, kmc }
     }
-    let mut x = rhs.clone();
-    let mut column = vec![Complex::new(0.0, 0.0); rhs.nrows()];
-    for mut col in x.column_iter_mut() {
-        column.iter_mut().zip(col.iter()).for_each(|(v, r)| *v = *r);
-        lu.solve(&mut column);
-        col.iter_mut().zip(&column).for_each(|(r, v)| *r = *v);
+
+    /// `Z^-1 R` for `Z = K - w^2 M + j w C`, `None` when `Z` is singular to
+    /// working precision (see [`ComplexLu::factor`]) or the solution is not
+    /// finite.
+    fn solve(
+        &mut self,
+        model: &CheckedModel,
+        w: f64,
+        rhs: &DMatrix<Complex<f64>>,
+    ) -> Option<DMatrix<Complex<f64>>> {
+        let mut column = vec![Complex::new(0.0, 0.0); rhs.nrows()];
+        let mut x = rhs.clone();
+        match self {
+            Self::Dense(lu) => {
+                let (k, m, c) = (&model.k, &model.m, &model.c);
+                lu.set_dynamic_stiffness(w, |i, j| (k[(i, j)], m[(i, j)], c[(i, j)]));
+                if !lu.factor() {
+                    return None;
+                }
+                for mut col in x.column_iter_mut() {
+                    column.iter_mut().zip(col.iter()).for_each(|(v, r)| *v = *r);
+                    lu.solve(&mut column);
+                    col.iter_mut().zip(&column).for_each(|(r, v)| *r = *v);
+                }
+            }
+            Self::Banded { lu, kmc: [k, m, c] } => {
+                lu.set_dynamic_stiffness(w, k, m, c);
+                if !lu.factor() {
+                    return None;
+                }
+                for mut col in x.column_iter_mut() {
+                    column.iter_mut().zip(col.iter()).for_each(|(v, r)| *v = *r);
+                    lu.solve(&mut column);
+                    col.iter_mut().zip(&column).for_each(|(r, v)| *r = *v);
+                }
+            }
+        }
+        x.iter()
+            .all(|v| v.re.is_finite() && v.im.is_finite())
+            .then_some(x)
     }
-    x.iter()
-        .all(|v| v.re.is_finite() && v.im.is_finite())
-        .then_some(x)
 }
 
 #[cfg(test)]
@@ -206,5 +264,65 @@ mod tests {
             sys.frequency_response(&[2.0]),
             Err(Error::SingularFrequencies { regular: 0, .. })
         ));
+    }
+
+    /// A chain of 12 graded masses with springs to the next two neighbours
+    /// (five diagonals) takes the banded solve; it equals the dense one, and
+    /// an undamped mode exactly on a frequency is refused by both.
+    #[test]
+    fn a_banded_chain_is_solved_as_by_the_dense_lu() -> Result<()> {
+        let n = 12;
+        let mut k = DMatrix::zeros(n, n);
+        k[(0, 0)] = 3e5;
+        for d in 1..=2 {
+            for i in 0..n - d {
+                let v = 10f64.powi(2 + (i as i32 * 5 + d as i32) % 6);
+                k[(i, i)] += v;
+                k[(i + d, i + d)] += v;
+                k[(i, i + d)] -= v;
+                k[(i + d, i)] -= v;
+            }
+        }
+        let m = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                10f64.powi(i as i32 % 4)
+            } else {
+                0.0
+            }
+        });
+        let mut fu = DMatrix::zeros(n, 2);
+        fu[(n - 1, 0)] = 1.0;
+        fu[(3, 1)] = 2.0;
+        let mut out = OutputMap::zeros(2, n, 0, 2);
+        out.q[(0, 0)] = 1.0;
+        out.v[(1, 5)] = 1.0;
+        let model = |c: DMatrix<f64>| {
+            SecondOrderSystem::new(m.clone(), c, k.clone())
+                .and_then(|s| s.with_force_inputs(["f", "g"], fu.clone()))
+                .and_then(|s| s.with_outputs(["x0", "v5"], out.clone()))
+        };
+        let damped = model(&m * 0.2 + &k * 1e-4)?;
+        let checked = CheckedModel::new(&damped)?;
+        let mut banded = Solver::new(&checked, 1);
+        assert!(matches!(banded, Solver::Banded { .. }));
+        let mut dense = Solver::Dense(ComplexLu::new(n));
+        for w in [0.0, 0.3, 2.0, 17.0, 140.0, 900.0, 1e4] {
+            let got = response_at(&checked, w, &mut banded).expect("regular");
+            let want = response_at(&checked, w, &mut dense).expect("regular");
+            let size = want.iter().fold(0.0_f64, |big, z| big.max(z.norm()));
+            let gap = (&got - &want)
+                .iter()
+                .fold(0.0_f64, |big, z| big.max(z.norm()));
+            assert!(gap <= 1e-12 * size, "{w}: {gap:e} of {size:e}");
+        }
+        let undamped = model(DMatrix::zeros(n, n))?;
+        let modes = crate::modal::undamped_of(&undamped)?;
+        let checked = CheckedModel::new(&undamped)?;
+        let mut banded = Solver::new(&checked, 1);
+        for &w in modes.angular_frequencies().iter().take(4) {
+            assert!(response_at(&checked, w, &mut banded).is_none(), "{w}");
+            assert!(response_at(&checked, w, &mut Solver::Dense(ComplexLu::new(n))).is_none());
+        }
+        Ok(())
     }
 }

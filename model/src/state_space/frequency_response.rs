@@ -333,14 +333,30 @@ impl StateSpace {
     /// regular `G(0) = C A^-1 B`, and a Bode sweep may start there. The result
     /// never holds an infinity or a NaN.
     ///
-    /// Far above the modes the relative accuracy is that of `sI - A`
-    /// perturbed at `eps |s|`: a transfer that falls off faster than the
-    /// elimination's terms loses about `eps (omega / omega_n)^2` (the force on
-    /// the second of two masses to the displacement of the first, `1 /
-    /// omega^4`: `1e-10` at `1e4 omega_n`, `1.5e-8` at `1e6 omega_n`). The
-    /// second-order path (`frequency_response` of a
-    /// [`SecondOrderModel`](crate::SecondOrderModel)) solves `K - w^2 M + j w C`
-    /// itself and keeps its digits there.
+    /// A continuous system whose `A` is exactly `[0 I; -Kt -Ct]` (states
+    /// `[q; v]`: every physical or proper realization of a second-order
+    /// model, a chain written out by hand), for any `B`, `C`, `D`, is
+    /// solved on its coordinates instead when that costs fewer operations:
+    /// `(s^2 I + s Ct + Kt) q = (s B1 + Ct B1 + B2) u`, the same matrix
+    /// for `v` with `(s B2 - Kt B1) u`, and `y = C1 q + C2 v + D u`. The
+    /// matrix is banded when the coordinates couple only to their
+    /// neighbours (three diagonals for a chain): balanced by powers of two
+    /// and factored by a banded LU with partial pivoting, `O(n b^2)` a
+    /// frequency, with no `O(n^3)` reduction. Its pivots are judged against
+    /// their rows' terms as in the second-order path below; a frequency
+    /// where one is not clearly regular, or where `omega^2` nears the limits
+    /// of the exponent range, is evaluated on the Hessenberg form as above,
+    /// so singular frequencies are reported as they are for any system.
+    ///
+    /// Far above the modes the relative accuracy of the Hessenberg
+    /// evaluation is that of `sI - A` perturbed at `eps |s|`: a transfer that
+    /// falls off faster than the elimination's terms loses about `eps (omega
+    /// / omega_n)^2` (the force on the second of two masses to the
+    /// displacement of the first, `1 / omega^4`: `1e-10` at `1e4 omega_n`,
+    /// `1.5e-8` at `1e6 omega_n`). The second-order path (`frequency_response`
+    /// of a [`SecondOrderModel`](crate::SecondOrderModel)) solves `K - w^2 M +
+    /// j w C` itself and keeps its digits there, and so does the evaluation
+    /// on the coordinates of a system of the form above.
     ///
     /// # Errors
     ///
