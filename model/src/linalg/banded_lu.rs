@@ -73,6 +73,8 @@ pub(crate) struct BandedLu {
     a: Vec<Complex<f64>>,
     /// Row interchanged with row `k` at step `k`.
     pivots: Vec<usize>,
+    /// Reciprocals of the diagonal of `U`.
+    inverse: Vec<Complex<f64>>,
     /// Size of the terms each row of `Z` was summed from, then of the
     /// eliminated rows (as in `ComplexLu`).
     scales: Vec<f64>,
@@ -93,6 +95,7 @@ impl BandedLu {
             width,
             a: vec![Complex::new(0.0, 0.0); n * width],
             pivots: vec![0; n],
+            inverse: vec![Complex::new(0.0, 0.0); n],
             scales: vec![0.0; n],
         }
     }
@@ -177,6 +180,7 @@ impl BandedLu {
                 return false;
             }
             let inverse = divide(Complex::new(1.0, 0.0), pivot);
+            self.inverse[k] = inverse;
             let (row_k, columns) = (self.at(k, k + 1), last_column - k);
             for i in k + 1..=last_row {
                 let at = self.at(i, k);
@@ -204,18 +208,21 @@ impl BandedLu {
     /// first of equals): squared moduli, of the entries scaled by a power
     /// of two when squaring them could over- or underflow.
     fn pivot_row(&self, k: usize, last: usize) -> usize {
-        let entry = |i: usize| self.a[self.at(i, k)];
-        let big = (k..=last)
-            .map(|i| entry(i).re.abs().max(entry(i).im.abs()))
-            .fold(0.0_f64, f64::max);
+        let column = || {
+            self.a[self.at(k, k)..]
+                .iter()
+                .step_by((self.width - 1).max(1)) // one entry when there is no lower diagonal
+                .take(last - k + 1)
+        };
+        let big = column().fold(0.0_f64, |big, z| big.max(z.re.abs()).max(z.im.abs()));
         let factor = if (1e-150..1e150).contains(&big) {
             1.0
         } else {
             super::power_of_two_near(big).recip()
         };
         let mut best = (k, -1.0);
-        for i in k..=last {
-            let size = (entry(i) * factor).norm_sqr();
+        for (i, z) in (k..).zip(column()) {
+            let size = (z * factor).norm_sqr();
             if size > best.1 {
                 best = (i, size);
             }
@@ -223,34 +230,42 @@ impl BandedLu {
         best.0
     }
 
+    /// The multipliers of column `k` of `L`, rows `k + 1 ..= k + lower`
+    /// (fewer at the end).
+    fn multipliers(&self, k: usize) -> impl Iterator<Item = &Complex<f64>> {
+        let rows = self.lower.min(self.n - 1 - k);
+        self.a[self.at(k, k)..]
+            .iter()
+            .step_by((self.width - 1).max(1)) // one entry when there is no lower diagonal
+            .skip(1)
+            .take(rows)
+    }
+
     /// Overwrites `b` with `Z^-1 b` from the factors.
     pub(crate) fn solve(&self, b: &mut [Complex<f64>]) {
-        let (n, lower, reach) = (self.n, self.lower, self.lower + self.upper);
+        let (n, reach) = (self.n, self.lower + self.upper);
         for k in 0..n {
             b.swap(k, self.pivots[k]);
-            let x = b[k];
-            for i in k + 1..=(k + lower).min(n - 1) {
-                b[i] -= self.a[self.at(i, k)] * x;
+            let (head, tail) = b.split_at_mut(k + 1);
+            let x = head[k];
+            for (t, l) in tail.iter_mut().zip(self.multipliers(k)) {
+                *t -= l * x;
             }
         }
         for i in (0..n).rev() {
             let last = (i + reach).min(n - 1);
-            let row = &self.a[self.at(i, i)..=self.at(i, last)];
-            let s: Complex<f64> = row[1..]
-                .iter()
-                .zip(&b[i + 1..=last])
-                .map(|(u, x)| u * x)
-                .sum();
-            b[i] = divide(b[i] - s, row[0]);
+            let row = &self.a[self.at(i, i) + 1..=self.at(i, last)];
+            let s: Complex<f64> = row.iter().zip(&b[i + 1..=last]).map(|(u, x)| u * x).sum();
+            b[i] = (b[i] - s) * self.inverse[i];
         }
     }
 
     /// Overwrites `c` with `Z^-T c` (the plain transpose) from the factors:
     /// `U^T t = c` forward, then the eliminations transposed, last first.
     pub(crate) fn solve_transpose(&self, c: &mut [Complex<f64>]) {
-        let (n, lower, reach) = (self.n, self.lower, self.lower + self.upper);
+        let (n, reach) = (self.n, self.lower + self.upper);
         for i in 0..n {
-            let x = divide(c[i], self.a[self.at(i, i)]);
+            let x = c[i] * self.inverse[i];
             c[i] = x;
             let last = (i + reach).min(n - 1);
             let row = &self.a[self.at(i, i) + 1..=self.at(i, last)];
@@ -259,10 +274,11 @@ impl BandedLu {
             }
         }
         for k in (0..n).rev() {
-            let mut s = Complex::new(0.0, 0.0);
-            for i in k + 1..=(k + lower).min(n - 1) {
-                s += self.a[self.at(i, k)] * c[i];
-            }
+            let s: Complex<f64> = self
+                .multipliers(k)
+                .zip(&c[k + 1..])
+                .map(|(l, x)| l * x)
+                .sum();
             c[k] -= s;
             c.swap(k, self.pivots[k]);
         }
@@ -272,11 +288,11 @@ impl BandedLu {
 /// Whether `|pivot| > bound`, finite: the modulus is bounded by
 /// `max(|re|, |im|)` below and `|re| + |im|` above, and formed only between.
 fn regular(pivot: Complex<f64>, bound: f64) -> bool {
+    if !(pivot.re.is_finite() && pivot.im.is_finite()) {
+        return false;
+    }
     let (re, im) = (pivot.re.abs(), pivot.im.abs());
     let low = re.max(im);
-    if !(low <= f64::MAX) {
-        return false; // infinite or NaN
-    }
     if low > bound {
         return true;
     }

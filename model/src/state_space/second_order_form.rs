@@ -70,11 +70,13 @@ impl SecondOrderForm {
     /// zero and the upper right exactly the identity), or `None`.
     pub(crate) fn detect(sys: &StateSpace) -> Option<Self> {
         let states = sys.a.nrows();
-        if sys.is_discrete() || states == 0 || states % 2 != 0 {
+        if sys.is_discrete() || states == 0 || !states.is_multiple_of(2) {
             return None;
         }
         let n = states / 2;
         let a = &sys.a;
+        // exactly zero and one, not within a tolerance: nothing is rounded
+        #[allow(clippy::float_cmp)]
         let top = (0..states).all(|j| {
             (0..n).all(|i| {
                 let want = if j == i + n { 1.0 } else { 0.0 };
