@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 use nalgebra::Complex;
 
 use super::Weighting;
+use crate::linalg::modulus::modulus;
 use crate::road::RoadInput;
 use crate::state_space::names::position;
 use crate::units::omega_of_hz;
@@ -411,12 +412,17 @@ impl<'a> Integrand<'a> {
                             (d + Complex::new(0.0, w) * r)
                                 * Complex::from_polar(1.0, -w * self.road.delay(wheel))
                         });
+                // moduli without libm's hypot, which was a tenth of the integral
                 let response = if coherent {
-                    terms.sum::<Complex<f64>>().norm()
+                    let z = terms.sum::<Complex<f64>>();
+                    modulus(z.re, z.im)
                 } else {
-                    terms.fold(0.0_f64, |r, t| r.hypot(t.norm()))
+                    terms.fold(0.0_f64, |r, t| modulus(r, modulus(t.re, t.im)))
                 };
-                let weight = self.weighting.map_or(1.0, |wt| wt.response(f).norm());
+                let weight = self.weighting.map_or(1.0, |wt| {
+                    let z = wt.response(f);
+                    modulus(z.re, z.im)
+                });
                 let amplitude = response * weight * road_amplitude;
                 let psd = amplitude * amplitude;
                 let how = if !psd.is_finite() {

@@ -5,6 +5,7 @@
 
 use nalgebra::{Complex, DMatrix, Hessenberg};
 
+use super::modulus::{exceeds_modulus, modulus};
 use super::{balance, power_of_two_near};
 
 /// A system with `A` in upper Hessenberg form, scaled by a power of two
@@ -240,7 +241,7 @@ impl HessenbergForm {
                 None
             };
             let sub = next.map_or(0.0, |next| -next[k]);
-            if let Some(next) = next.filter(|_| sub.abs() > ak_re.hypot(ak_im)) {
+            if let Some(next) = next.filter(|_| exceeds_modulus(sub.abs(), ak_re, ak_im)) {
                 // the next row of sI - H is row k of U: -H[k + 1, j], plus s
                 // at j = k + 1; its right-hand side is B~[k + 1, :]
                 if sub.abs() <= floor * row(k + 1) || sub.is_nan() {
@@ -268,7 +269,7 @@ impl HessenbergForm {
                 }
                 // the row being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
-                scale = scale.max(l_re.hypot(l_im) * row(k + 1));
+                scale = scale.max(modulus(l_re, l_im) * row(k + 1));
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -313,7 +314,7 @@ impl HessenbergForm {
                 }
                 let Some(next) = next else { break };
                 let (l_re, l_im) = divide(sub, 0.0, ak_re, ak_im);
-                scale = row(k + 1).max(l_re.hypot(l_im) * scale);
+                scale = row(k + 1).max(modulus(l_re, l_im) * scale);
                 for ((ar, ai), &v) in w.a_re[k + 1..]
                     .iter_mut()
                     .zip(&mut w.a_im[k + 1..])
@@ -363,12 +364,12 @@ impl HessenbergForm {
             let sub = -next[k];
             let (ak_re, ak_im) = (w.a_re[k], w.a_im[k]);
             let row = k * n;
-            if sub.abs() > ak_re.hypot(ak_im) {
+            if exceeds_modulus(sub.abs(), ak_re, ak_im) {
                 // pivot on the next row: it becomes row k of U, and the row
                 // being eliminated loses l = a_k / sub of it
                 let (l_re, l_im) = (ak_re / sub, ak_im / sub);
                 w.u_scale[k] = row_size(k + 1);
-                scale = scale.max(l_re.hypot(l_im) * row_size(k + 1));
+                scale = scale.max(modulus(l_re, l_im) * row_size(k + 1));
                 for (u, &v) in w.u_re[row + k..row + n].iter_mut().zip(&next[k..]) {
                     *u = -v;
                 }
@@ -397,7 +398,7 @@ impl HessenbergForm {
                     (0.0, 0.0) // both zero: singular, reported below
                 };
                 w.u_scale[k] = scale;
-                scale = row_size(k + 1).max(l_re.hypot(l_im) * scale);
+                scale = row_size(k + 1).max(modulus(l_re, l_im) * scale);
                 w.u_re[row + k..row + n].copy_from_slice(&w.a_re[k..n]);
                 w.u_im[row + k..row + n].copy_from_slice(&w.a_im[k..n]);
                 let (u_re, u_im) = (&w.u_re[row..row + n], &w.u_im[row..row + n]);

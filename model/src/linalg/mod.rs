@@ -4,6 +4,7 @@
 //! buffer), `eigen` (eigenvalues from the Hessenberg form),
 //! `compression` (rank-revealing one-sided Jacobi compressions), `expm`
 //! (the matrix exponential), `inverse` (in-place Gauss-Jordan inversion),
+//! `modulus` (complex moduli without libm's `hypot`),
 //! `lyapunov` (continuous and discrete Lyapunov
 //! equations by Bartels-Stewart, and their factor form by Hammarling's
 //! method), `symmetric_eigen` (dense symmetric
@@ -24,6 +25,7 @@ pub(crate) mod expm;
 pub(crate) mod hessenberg_transfer;
 pub(crate) mod inverse;
 pub(crate) mod lyapunov;
+pub(crate) mod modulus;
 pub(crate) mod svd;
 pub(crate) mod symmetric_eigen;
 pub(crate) mod tridiagonal;
