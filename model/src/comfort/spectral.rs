@@ -6,7 +6,9 @@ use nalgebra::Complex;
 
 use super::Weighting;
 use crate::linalg::modulus::modulus;
+use crate::linalg::transfer::TransferForm;
 use crate::road::RoadInput;
+use crate::state_space::frequency_response::{responses_at, z_minus_one};
 use crate::state_space::names::position;
 use crate::units::omega_of_hz;
 use crate::{Error, Result, SecondOrderModel, StateSpace};
@@ -16,6 +18,9 @@ use crate::{Error, Result, SecondOrderModel, StateSpace};
 const RTOL: f64 = 1e-9;
 /// Most refinement rounds before giving up.
 const MAX_ROUNDS: usize = 60;
+/// The evaluations a ride integral typically takes (the 210 nodes of
+/// its first round, then its refinements), for the choice of transfer form.
+const NODES_HINT: usize = 1000;
 /// Widest band the integration may extend to (Hz).
 const BAND_LIMITS: (f64, f64) = (1e-7, 1e7);
 
@@ -264,11 +269,16 @@ impl RideSystem for StateSpace {
 
 /// The system's response at the road's wheels, ready to integrate.
 ///
-/// Its frequency response is the Hessenberg method of
-/// [`StateSpace::frequency_response`], `O(n²)` per frequency; a wheel's
-/// response is `H_i = G_disp + jω G_rate` ([`RideChannel`]).
+/// Its frequency response is that of [`StateSpace::frequency_response`]
+/// on forms built once for every round (modal coordinates, `O(n)` per
+/// frequency, where they are accurate; the Hessenberg form, `O(n²)`,
+/// elsewhere); a wheel's response is `H_i = G_disp + jω G_rate`
+/// ([`RideChannel`]).
 struct Integrand<'a> {
     channel: RideChannel,
+    /// The channel's transfer forms, built once for every round of the
+    /// quadrature (modal coordinates where they are accurate).
+    form: TransferForm,
     road: &'a RoadInput,
     weighting: Option<Weighting>,
     /// For a discrete channel: the sampling frequency and the constants of
@@ -311,8 +321,11 @@ impl<'a> Integrand<'a> {
             None => None,
             Some(ts) => Some(Self::sampled(&channel, road, ts)?),
         };
+        channel.system.checked()?;
+        let form = channel.system.transfer_form(NODES_HINT);
         Ok(Self {
             channel,
+            form,
             road,
             weighting,
             sampled,
@@ -388,7 +401,15 @@ impl<'a> Integrand<'a> {
     /// has the aliased road PSD and no power above `fs / 2`.
     fn spectrum(&self, f_hz: &[f64], coherent: bool, strict: bool) -> Result<Vec<f64>> {
         let omega: Vec<f64> = f_hz.iter().copied().map(omega_of_hz).collect();
-        let fr = self.channel.system.frequency_response(&omega)?;
+        let mut work = self.form.workspace();
+        let discrete = self.channel.system.ts;
+        let fr = responses_at(&omega, "sI - A", |w| {
+            let s = match discrete {
+                Some(ts) => z_minus_one(w * ts),
+                None => Complex::new(0.0, w),
+            };
+            self.form.transfer(s, &mut work)
+        })?;
         f_hz.iter()
             .zip(&omega)
             .enumerate()
@@ -398,7 +419,7 @@ impl<'a> Integrand<'a> {
                     Some(s) => s.amplitude(f),
                     None => self.road.temporal_amplitude(f)?,
                 };
-                let h = fr.at(k);
+                let h = &fr[k];
                 let terms =
                     self.road
                         .wheels()

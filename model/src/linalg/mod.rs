@@ -4,6 +4,8 @@
 //! buffer), `eigen` (eigenvalues from the Hessenberg form),
 //! `compression` (rank-revealing one-sided Jacobi compressions), `expm`
 //! (the matrix exponential), `inverse` (in-place Gauss-Jordan inversion),
+//! `modal_transfer` and `transfer` (frequency responses in modal
+//! coordinates, and the choice between them and the Hessenberg form),
 //! `modulus` (complex moduli without libm's `hypot`),
 //! `lyapunov` (continuous and discrete Lyapunov
 //! equations by Bartels-Stewart, and their factor form by Hammarling's
@@ -25,9 +27,11 @@ pub(crate) mod expm;
 pub(crate) mod hessenberg_transfer;
 pub(crate) mod inverse;
 pub(crate) mod lyapunov;
+pub(crate) mod modal_transfer;
 pub(crate) mod modulus;
 pub(crate) mod svd;
 pub(crate) mod symmetric_eigen;
+pub(crate) mod transfer;
 pub(crate) mod tridiagonal;
 
 use nalgebra::DMatrix;

@@ -73,7 +73,11 @@ mod tests {
             (5e-324, 5e-324),
             (3.0, -4.0),
         ] {
-            assert_eq!(modulus(re, im), re.hypot(im), "{re:e} {im:e}");
+            assert_eq!(
+                modulus(re, im).to_bits(),
+                re.hypot(im).to_bits(),
+                "{re:e} {im:e}"
+            );
         }
         assert!(modulus(f64::NAN, 1.0).is_nan());
         assert!(!exceeds_modulus(1.0, f64::NAN, 0.0));

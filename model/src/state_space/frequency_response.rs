@@ -5,6 +5,7 @@ use nalgebra::{Complex, DMatrix};
 
 use super::names::position;
 use crate::linalg::hessenberg_transfer::HessenbergForm;
+use crate::linalg::transfer::TransferForm;
 use crate::{Error, Result, StateSpace, check};
 
 /// The frequency response of a system with `p` outputs and `m` inputs at a
@@ -320,6 +321,17 @@ impl StateSpace {
     /// one pass over `H`, the triangular factor never stored). Outputs and
     /// inputs carry the system's names.
     ///
+    /// For many frequencies (when it saves more than twice its `O(n^3)`
+    /// setup) the response is also put in modal coordinates: the real Schur
+    /// form is rotated to triangular, its eigenvectors found by back
+    /// substitution, and the response summed over the poles, `O(n)` per
+    /// frequency and pair, conjugate pairs as one real quadratic. Each such
+    /// value carries a bound from the poles' condition numbers, and a
+    /// frequency whose bound is not below `1e-10` of every entry (a response
+    /// that cancels, far above the modes or between weakly coupled points)
+    /// is solved on the Hessenberg form instead; a defective or nearly
+    /// defective `A` keeps the Hessenberg form throughout.
+    ///
     /// A discrete system is evaluated as `((z - 1) I - (A - I))^-1`, with
     /// `A - I` formed exactly before the reduction and `z - 1 = 2j sin(omega
     /// ts / 2) exp(j omega ts / 2)`: at `ts = 1e-9` near a 1 Hz mode, `z =
@@ -376,7 +388,7 @@ impl StateSpace {
     pub fn frequency_response(&self, omega: &[f64]) -> Result<FrequencyResponse> {
         self.checked()?;
         check::frequencies(omega)?;
-        let form = self.hessenberg_form();
+        let form = self.transfer_form(omega.len());
         let mut work = form.workspace();
         let values = responses_at(omega, "sI - A", |w| {
             let s = match self.ts {
@@ -408,6 +420,20 @@ impl StateSpace {
     /// evaluations (of `A - I` for a discrete system, see [`z_minus_one`]).
     pub(crate) fn hessenberg_form(&self) -> HessenbergForm {
         HessenbergForm::new(&self.a, &self.b, &self.c, &self.d, self.is_discrete())
+    }
+
+    /// The transfer forms for about `frequencies` evaluations: modal
+    /// coordinates where they pay and are accurate, the Hessenberg form
+    /// otherwise.
+    pub(crate) fn transfer_form(&self, frequencies: usize) -> TransferForm {
+        TransferForm::new(
+            &self.a,
+            &self.b,
+            &self.c,
+            &self.d,
+            self.is_discrete(),
+            frequencies,
+        )
     }
 }
 
