@@ -8,7 +8,7 @@ use super::Weighting;
 use crate::linalg::modulus::modulus;
 use crate::linalg::transfer::TransferForm;
 use crate::road::RoadInput;
-use crate::state_space::frequency_response::{responses_at, z_minus_one};
+use crate::state_space::frequency_response::z_minus_one;
 use crate::state_space::names::position;
 use crate::units::omega_of_hz;
 use crate::{Error, Result, SecondOrderModel, StateSpace};
@@ -400,65 +400,86 @@ impl<'a> Integrand<'a> {
     /// integral such a value is negligible and kept). A discrete channel
     /// has the aliased road PSD and no power above `fs / 2`.
     fn spectrum(&self, f_hz: &[f64], coherent: bool, strict: bool) -> Result<Vec<f64>> {
-        let omega: Vec<f64> = f_hz.iter().copied().map(omega_of_hz).collect();
         let mut work = self.form.workspace();
-        let discrete = self.channel.system.ts;
-        let fr = responses_at(&omega, "sI - A", |w| {
-            let s = match discrete {
+        let m = self.channel.system.n_inputs();
+        let mut psd = Vec::with_capacity(f_hz.len());
+        let mut singular = Vec::new();
+        for (k, &f) in f_hz.iter().enumerate() {
+            let w = omega_of_hz(f);
+            let road_amplitude = match self.sampled {
+                Some(s) if f > s.fs / 2.0 => {
+                    psd.push(0.0);
+                    continue;
+                }
+                Some(s) => s.amplitude(f),
+                None => self.road.temporal_amplitude(f)?,
+            };
+            let s = match self.channel.system.ts {
                 Some(ts) => z_minus_one(w * ts),
                 None => Complex::new(0.0, w),
             };
-            self.form.transfer(s, &mut work)
-        })?;
-        f_hz.iter()
-            .zip(&omega)
-            .enumerate()
-            .map(|(k, (&f, &w))| {
-                let road_amplitude = match self.sampled {
-                    Some(s) if f > s.fs / 2.0 => return Ok(0.0),
-                    Some(s) => s.amplitude(f),
-                    None => self.road.temporal_amplitude(f)?,
-                };
-                let h = &fr[k];
-                let terms =
-                    self.road
-                        .wheels()
-                        .iter()
-                        .zip(&self.channel.wheels)
-                        .map(|(wheel, columns)| {
-                            let d = columns
-                                .displacement
-                                .map_or(Complex::new(0.0, 0.0), |c| h[(0, c)]);
-                            let r = columns.rate.map_or(Complex::new(0.0, 0.0), |c| h[(0, c)]);
-                            (d + Complex::new(0.0, w) * r)
-                                * Complex::from_polar(1.0, -w * self.road.delay(wheel))
-                        });
-                // moduli without libm's hypot, which was a tenth of the integral
-                let response = if coherent {
-                    let z = terms.sum::<Complex<f64>>();
-                    modulus(z.re, z.im)
-                } else {
-                    terms.fold(0.0_f64, |r, t| modulus(r, modulus(t.re, t.im)))
-                };
-                let weight = self.weighting.map_or(1.0, |wt| {
-                    let z = wt.response(f);
-                    modulus(z.re, z.im)
-                });
-                let amplitude = response * weight * road_amplitude;
-                let psd = amplitude * amplitude;
-                let how = if !psd.is_finite() {
-                    "overflows"
-                } else if strict && psd == 0.0 && response > 0.0 {
-                    // |W| and G are positive at f > 0: a zero is underflow
-                    "underflows"
-                } else {
-                    return Ok(psd);
-                };
-                Err(Error::Unsupported {
-                    reason: format!("the output PSD at f = {f:e} Hz {how} f64"),
-                })
-            })
-            .collect()
+            let Some(h) = self.form.transfer_into(s, &mut work) else {
+                singular.push(k);
+                psd.push(0.0);
+                continue;
+            };
+            debug_assert_eq!(h.len(), m);
+            let terms =
+                self.road
+                    .wheels()
+                    .iter()
+                    .zip(&self.channel.wheels)
+                    .map(|(wheel, columns)| {
+                        let d = columns
+                            .displacement
+                            .map_or(Complex::new(0.0, 0.0), |c| h[c]);
+                        let r = columns.rate.map_or(Complex::new(0.0, 0.0), |c| h[c]);
+                        let delay = self.road.delay(wheel);
+                        let term = d + Complex::new(0.0, w) * r;
+                        // the leading wheel needs no phase (and no sin, cos)
+                        if delay == 0.0 {
+                            term
+                        } else {
+                            term * Complex::from_polar(1.0, -w * delay)
+                        }
+                    });
+            // moduli without libm's hypot, which was a tenth of the integral
+            let response = if coherent {
+                let z = terms.sum::<Complex<f64>>();
+                modulus(z.re, z.im)
+            } else {
+                terms.fold(0.0_f64, |r, t| modulus(r, modulus(t.re, t.im)))
+            };
+            let weight = self.weighting.map_or(1.0, |wt| {
+                let z = wt.response(f);
+                modulus(z.re, z.im)
+            });
+            let amplitude = response * weight * road_amplitude;
+            let value = amplitude * amplitude;
+            let how = if !value.is_finite() {
+                "overflows"
+            } else if strict && value == 0.0 && response > 0.0 {
+                // |W| and G are positive at f > 0: a zero is underflow
+                "underflows"
+            } else {
+                psd.push(value);
+                continue;
+            };
+            return Err(Error::Unsupported {
+                reason: format!("the output PSD at f = {f:e} Hz {how} f64"),
+            });
+        }
+        if singular.is_empty() {
+            return Ok(psd);
+        }
+        // as the frequency response reports them: every singular frequency
+        let omega: Vec<f64> = singular.iter().map(|&k| omega_of_hz(f_hz[k])).collect();
+        Err(Error::SingularFrequencies {
+            what: "sI - A",
+            regular: f_hz.len() - singular.len(),
+            indices: singular,
+            omega,
+        })
     }
 }
 

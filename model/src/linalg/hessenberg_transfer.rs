@@ -164,16 +164,37 @@ impl HessenbergForm {
         work: &mut Workspace,
     ) -> Option<DMatrix<Complex<f64>>> {
         let (m, p) = (self.b.ncols(), self.c.nrows());
+        let mut out = vec![Complex::new(0.0, 0.0); p * m];
+        self.transfer_into(s, work, &mut out)
+            .then(|| DMatrix::from_fn(p, m, |i, j| out[i * m + j]))
+    }
+
+    /// [`transfer`](Self::transfer) into `out` (row-major `p x m`), without
+    /// allocating; `false` when `sI - A` is singular to working precision.
+    pub(crate) fn transfer_into(
+        &self,
+        s: Complex<f64>,
+        work: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> bool {
+        let (m, p) = (self.b.ncols(), self.c.nrows());
         if p <= m {
-            self.solve_rows(s / self.scale, work)?;
+            if self.solve_rows(s / self.scale, work).is_none() {
+                return false;
+            }
         } else {
-            self.solve_columns(s / self.scale, work)?;
+            if self.solve_columns(s / self.scale, work).is_none() {
+                return false;
+            }
             self.output_of_columns(work);
         }
         let (y_re, y_im) = (&work.y_re, &work.y_im);
-        Some(DMatrix::from_fn(p, m, |i, j| {
-            Complex::new(self.d[(i, j)] + y_re[i * m + j], y_im[i * m + j])
-        }))
+        for i in 0..p {
+            for j in 0..m {
+                out[i * m + j] = Complex::new(self.d[(i, j)] + y_re[i * m + j], y_im[i * m + j]);
+            }
+        }
+        true
     }
 
     /// `Y = C~ X` from the columns `X` of [`solve_columns`](Self::solve_columns).

@@ -67,11 +67,25 @@ impl TransferForm {
         work: &mut TransferWork,
     ) -> Option<DMatrix<Complex<f64>>> {
         let (p, m) = self.shape;
-        if let Some(modal) = &self.modal
-            && modal.transfer(s, &mut work.out)
-        {
-            return Some(DMatrix::from_fn(p, m, |i, j| work.out[i * m + j]));
-        }
-        self.hessenberg.transfer(s, &mut work.hessenberg)
+        let out = self.transfer_into(s, work)?;
+        Some(DMatrix::from_fn(p, m, |i, j| out[i * m + j]))
+    }
+
+    /// [`transfer`](Self::transfer) without allocating: the response
+    /// row-major (`p x m`) in the workspace.
+    pub(crate) fn transfer_into<'w>(
+        &self,
+        s: Complex<f64>,
+        work: &'w mut TransferWork,
+    ) -> Option<&'w [Complex<f64>]> {
+        let modal = self
+            .modal
+            .as_ref()
+            .is_some_and(|modal| modal.transfer(s, &mut work.out));
+        (modal
+            || self
+                .hessenberg
+                .transfer_into(s, &mut work.hessenberg, &mut work.out))
+        .then_some(&work.out[..])
     }
 }
