@@ -34,7 +34,7 @@ use super::fmt_complex;
 use super::riccati::Dare;
 use super::sda::doubling;
 use super::sign::sign_function_solution;
-use super::solution::RiccatiSolution;
+use super::solution::{Poles, RiccatiSolution};
 use crate::linalg::lyapunov::{Kind, Lyapunov};
 use crate::linalg::{Order, eigenvalues, solve, sym};
 use crate::{Error, Result, check};
@@ -342,7 +342,7 @@ impl<'a> Data<'a> {
         Ok(RiccatiSolution {
             x,
             gain,
-            poles,
+            poles: Poles::known(poles),
             residual,
             iterations,
             refinements,

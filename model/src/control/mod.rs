@@ -47,6 +47,7 @@ mod controllability;
 mod integral;
 mod kalman;
 mod lqr;
+mod lyapunov_certificate;
 mod place;
 mod regulator;
 mod riccati;

@@ -11,8 +11,9 @@
 //! 3. Newton (Hewer) steps on the *original* data refine `X`: each solves the
 //!    Stein equation `N = Ac' N Ac + F(X)` by doubling, with `Ac = A - B K`,
 //!    and is kept only if the residual `F(X)` decreases;
-//! 4. the closed loop is checked for stability and the relative residual is
-//!    returned;
+//! 4. the closed loop is checked for stability (by `X` as a Lyapunov matrix
+//!    when `X - Ac' X Ac` is safely definite, else by its eigenvalues) and
+//!    the relative residual is returned;
 //! 5. when no shift gives a stabilizing solution (doubling from `H0 = Q`
 //!    stays at a non-stabilizing solution when `Q` leaves an unstable mode
 //!    unweighted: with `Q = 0` the iterates stay at `H = 0`), the problem
@@ -37,8 +38,9 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::controllability::staircase;
 use super::fmt_complex;
+use super::lyapunov_certificate::proves_stable;
 use super::sda::doubling;
-use super::solution::RiccatiSolution;
+use super::solution::{Poles, RiccatiSolution};
 use super::stein::stein;
 use crate::linalg::{Order, eigenvalues, frobenius, solve, spectral_radius, sym};
 use crate::{Error, Result, check};
@@ -554,7 +556,11 @@ impl<'a> Data<'a> {
         Ok(Residual { matrix, relative })
     }
 
-    /// Gain, poles and residual of a refined `X`; fails unless the loop is stable.
+    /// Gain, poles and residual of a refined `X`; fails unless the loop is
+    /// stable. `X` proves it by itself when `X - Ac' X Ac` is safely
+    /// positive definite (see `lyapunov_certificate.rs`), and the poles are
+    /// then computed only on request; otherwise they are computed here and
+    /// their largest modulus decides.
     fn finish(
         &self,
         x: DMatrix<f64>,
@@ -563,13 +569,21 @@ impl<'a> Data<'a> {
         refinements: usize,
     ) -> Result<RiccatiSolution> {
         let gain = self.gain(&x)?;
-        let poles = eigenvalues(&(self.a - self.b * &gain), Order::DecreasingModulus)?;
-        let radius = spectral_radius(&poles);
-        if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
-            return Err(Error::NoStabilizingSolution {
-                reason: format!("closed-loop spectral radius {radius} is not below one"),
-            });
-        }
+        let closed = self.a - self.b * &gain;
+        // `X` itself is a Lyapunov matrix of the closed loop when the
+        // weight is definite; the eigenvalues decide otherwise
+        let poles = if proves_stable(&closed, &x, STABILITY_MARGIN) {
+            Poles::on_request(closed, Order::DecreasingModulus)
+        } else {
+            let poles = eigenvalues(&closed, Order::DecreasingModulus)?;
+            let radius = spectral_radius(&poles);
+            if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
+                return Err(Error::NoStabilizingSolution {
+                    reason: format!("closed-loop spectral radius {radius} is not below one"),
+                });
+            }
+            Poles::known(poles)
+        };
         Ok(RiccatiSolution {
             x,
             gain,

@@ -1,7 +1,11 @@
 //! The result of every Riccati solver: the stabilizing solution `X`, the
 //! regulator gain `K`, the closed-loop poles and what the solver did.
 
+use std::sync::OnceLock;
+
 use nalgebra::{Complex, DMatrix};
+
+use crate::linalg::{Order, eigenvalues};
 
 /// The stabilizing solution of an algebraic Riccati equation and the
 /// regulator it defines, as returned by [`dare`](super::dare),
@@ -46,7 +50,7 @@ use nalgebra::{Complex, DMatrix};
 pub struct RiccatiSolution {
     pub(super) x: DMatrix<f64>,
     pub(super) gain: DMatrix<f64>,
-    pub(super) poles: Vec<Complex<f64>>,
+    pub(super) poles: Poles,
     pub(super) residual: f64,
     pub(super) iterations: usize,
     pub(super) refinements: usize,
@@ -65,8 +69,12 @@ impl RiccatiSolution {
 
     /// Eigenvalues of `A - B K`: by decreasing modulus (discrete), by
     /// ascending real part (continuous).
+    ///
+    /// A discrete solver whose stability test did not need them (see
+    /// [`Dare`](super::Dare)) computes them on the first call, once; the
+    /// solution keeps `A - B K` for that.
     pub fn closed_loop_poles(&self) -> &[Complex<f64>] {
-        &self.poles
+        self.poles.values()
     }
 
     /// Relative residual `||F(X)||_F` over the sum of the Frobenius norms of
@@ -87,5 +95,52 @@ impl RiccatiSolution {
     /// DARE, Newton-Kleinman steps for a CARE).
     pub fn refinements(&self) -> usize {
         self.refinements
+    }
+}
+
+/// The closed-loop poles of a [`RiccatiSolution`]: known when the solver
+/// computed them, else computed from the kept closed-loop matrix on the
+/// first request.
+#[derive(Debug, Clone)]
+pub(super) struct Poles {
+    /// `A - B K` and the order of its eigenvalues, when they are not known yet.
+    closed_loop: Option<(DMatrix<f64>, Order)>,
+    values: OnceLock<Vec<Complex<f64>>>,
+}
+
+impl Poles {
+    /// Poles the solver computed.
+    pub(super) fn known(values: Vec<Complex<f64>>) -> Self {
+        Self {
+            closed_loop: None,
+            values: OnceLock::from(values),
+        }
+    }
+
+    /// The eigenvalues of the closed loop `ac`, in `order`, on request. The
+    /// solver has proved `ac` finite and stable, so the eigenvalues exist
+    /// and are bounded; should the QR iteration and its retry not converge
+    /// (never observed), the list is empty.
+    pub(super) fn on_request(ac: DMatrix<f64>, order: Order) -> Self {
+        Self {
+            closed_loop: Some((ac, order)),
+            values: OnceLock::new(),
+        }
+    }
+
+    fn values(&self) -> &[Complex<f64>] {
+        self.values.get_or_init(|| {
+            self.closed_loop
+                .as_ref()
+                .and_then(|(ac, order)| eigenvalues(ac, *order).ok())
+                .unwrap_or_default()
+        })
+    }
+}
+
+impl PartialEq for Poles {
+    /// Equal when the poles are (computing them if need be).
+    fn eq(&self, other: &Self) -> bool {
+        self.values() == other.values()
     }
 }
