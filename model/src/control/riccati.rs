@@ -312,16 +312,31 @@ impl Dare {
     fn solve_shifted(&self, data: &Data<'_>, alpha: f64) -> Result<RiccatiSolution> {
         let (a, b, n) = (data.a, data.b, data.a.nrows());
         let x0 = DMatrix::identity(n, n) * alpha;
-        let r_t = sym(&(data.r + b.transpose() * &x0 * b));
-        let q_t = sym(&(data.q + a.transpose() * &x0 * a - &x0));
-        let s_t = data.s + a.transpose() * &x0 * b;
-        let rinv_st = solve("R + B'XB", &r_t, &s_t.transpose())?;
+        // without a shift the products with `X0 = 0` are exact zeros
+        let (r_t, q_t, s_t) = if alpha == 0.0 {
+            (sym(data.r), sym(data.q), data.s.clone())
+        } else {
+            (
+                sym(&(data.r + b.transpose() * &x0 * b)),
+                sym(&(data.q + a.transpose() * &x0 * a - &x0)),
+                data.s + a.transpose() * &x0 * b,
+            )
+        };
         let rinv_bt = solve("R + B'XB", &r_t, &b.transpose())?;
-        let a_s = a - b * &rinv_st;
-        let q_s = sym(&(q_t - &s_t * &rinv_st));
+        // without a cross term `A - B R^-1 S'` is `A` and `Q - S R^-1 S'` is `Q`
+        let (a_s, q_s) = if s_t.iter().all(|&v| v == 0.0) {
+            (a.clone(), q_t)
+        } else {
+            let rinv_st = solve("R + B'XB", &r_t, &s_t.transpose())?;
+            (a - b * &rinv_st, sym(&(q_t - &s_t * &rinv_st)))
+        };
         let g = sym(&(b * rinv_bt));
         let dbl = doubling(&a_s, &g, &q_s, self.tolerance, self.max_iterations)?;
-        let x = sym(&(x0 + dbl.x));
+        let x = if alpha == 0.0 {
+            dbl.x
+        } else {
+            sym(&(x0 + dbl.x))
+        };
         let (x, residual, refinements) = self.refine(data, x)?;
         data.finish(x, residual, dbl.iterations, refinements)
     }

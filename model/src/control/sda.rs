@@ -69,7 +69,7 @@ pub(crate) fn doubling(
     for iteration in 1..=max_iterations {
         let before = change;
         ws.step().ok_or_else(|| breakdown(iteration))?;
-        change = (&ws.h_next - &ws.h).norm();
+        change = ws.change();
         let size = ws.h_next.norm();
         std::mem::swap(&mut ws.h, &mut ws.h_next);
         // In the quadratic regime the errors square from step to step, so
@@ -212,6 +212,14 @@ impl Workspace {
         }
         self.ag.columns_mut(0, n).copy_from(&self.av.columns(0, n));
         (all_finite(&self.h_next) && all_finite(&self.ag)).then_some(())
+    }
+
+    /// `|H_{k+1} - H_k|` (Frobenius norm), the difference formed in the
+    /// scratch `s` (free between steps) rather than a new matrix.
+    fn change(&mut self) -> f64 {
+        self.s.copy_from(&self.h_next);
+        self.s -= &self.h;
+        self.s.norm()
     }
 
     /// `|A_k|` (Frobenius norm).

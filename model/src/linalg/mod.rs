@@ -50,9 +50,22 @@ pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {
 /// matrix is scaled by a power of two (exact) before squaring, so the value
 /// equals `m.norm()` whenever that one is finite and not underflowed.
 pub(crate) fn frobenius(m: &DMatrix<f64>) -> f64 {
+    // The sum of squares is exact up to rounding unless it overflows or its
+    // terms underflow; only then is the copy scaled (most calls take one
+    // pass and no allocation).
+    let direct = m.norm();
+    if direct.is_finite() && direct >= NO_UNDERFLOW {
+        return direct;
+    }
     let scale = power_of_two_near(m.amax());
     (m / scale).norm() * scale
 }
+
+/// Frobenius norms from this one up have lost nothing to underflow that
+/// shows in their rounding: the squares that underflow (entries below
+/// `1e-154`) add less than `n^2 1e-308`, a fraction `n^2 1e-108` of the
+/// square of the norm.
+const NO_UNDERFLOW: f64 = 1e-100;
 
 /// The power of two closest below `x`, kept a normal number so that
 /// dividing by it is exact and finite (1 for zero or non-finite `x`).
