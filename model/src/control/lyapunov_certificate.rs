@@ -42,8 +42,10 @@ pub(super) fn proves_stable(ac: &DMatrix<f64>, p: &DMatrix<f64>, margin: f64) ->
         return false;
     }
     let cholesky_error = |m_norm: f64| 2.0 * ((n + 1) * (n + 1)) as f64 * eps * m_norm;
+    // the Lyapunov argument needs `P` exactly symmetric
+    let mut p = p.clone();
+    symmetrize(&mut p);
     let mut shifted_p = p.clone();
-    symmetrize(&mut shifted_p);
     let p_shift = 2.0 * cholesky_error(p_norm);
     for i in 0..n {
         shifted_p[(i, i)] -= p_shift;
@@ -51,7 +53,7 @@ pub(super) fn proves_stable(ac: &DMatrix<f64>, p: &DMatrix<f64>, margin: f64) ->
     if shifted_p.cholesky().is_none() {
         return false;
     }
-    let mut d = p - ac.transpose() * (p * ac);
+    let mut d = &p - ac.transpose() * (&p * ac);
     symmetrize(&mut d);
     let product_error = (2 * n + 4) as f64 * eps * (1.0 + ac_norm * ac_norm) * p_norm;
     let d_norm = frobenius(&d);
