@@ -11,8 +11,9 @@
 //! 3. Newton (Hewer) steps on the *original* data refine `X`: each solves the
 //!    Stein equation `N = Ac' N Ac + F(X)` by doubling, with `Ac = A - B K`,
 //!    and is kept only if the residual `F(X)` decreases;
-//! 4. the closed loop is checked for stability and the relative residual is
-//!    returned;
+//! 4. the closed loop is checked for stability (by `X` as a Lyapunov matrix
+//!    when `X - Ac' X Ac` is safely definite, else by its eigenvalues) and
+//!    the relative residual is returned;
 //! 5. when no shift gives a stabilizing solution (doubling from `H0 = Q`
 //!    stays at a non-stabilizing solution when `Q` leaves an unstable mode
 //!    unweighted: with `Q = 0` the iterates stay at `H = 0`), the problem
@@ -37,8 +38,9 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::controllability::staircase;
 use super::fmt_complex;
+use super::lyapunov_certificate::proves_stable;
 use super::sda::doubling;
-use super::solution::RiccatiSolution;
+use super::solution::{Poles, RiccatiSolution};
 use super::stein::stein;
 use crate::linalg::{Order, eigenvalues, frobenius, solve, spectral_radius, sym};
 use crate::{Error, Result, check};
@@ -310,16 +312,31 @@ impl Dare {
     fn solve_shifted(&self, data: &Data<'_>, alpha: f64) -> Result<RiccatiSolution> {
         let (a, b, n) = (data.a, data.b, data.a.nrows());
         let x0 = DMatrix::identity(n, n) * alpha;
-        let r_t = sym(&(data.r + b.transpose() * &x0 * b));
-        let q_t = sym(&(data.q + a.transpose() * &x0 * a - &x0));
-        let s_t = data.s + a.transpose() * &x0 * b;
-        let rinv_st = solve("R + B'XB", &r_t, &s_t.transpose())?;
+        // without a shift the products with `X0 = 0` are exact zeros
+        let (r_t, q_t, s_t) = if alpha == 0.0 {
+            (sym(data.r), sym(data.q), data.s.clone())
+        } else {
+            (
+                sym(&(data.r + b.transpose() * &x0 * b)),
+                sym(&(data.q + a.transpose() * &x0 * a - &x0)),
+                data.s + a.transpose() * &x0 * b,
+            )
+        };
         let rinv_bt = solve("R + B'XB", &r_t, &b.transpose())?;
-        let a_s = a - b * &rinv_st;
-        let q_s = sym(&(q_t - &s_t * &rinv_st));
+        // without a cross term `A - B R^-1 S'` is `A` and `Q - S R^-1 S'` is `Q`
+        let (a_s, q_s) = if s_t.iter().all(|&v| v == 0.0) {
+            (a.clone(), q_t)
+        } else {
+            let rinv_st = solve("R + B'XB", &r_t, &s_t.transpose())?;
+            (a - b * &rinv_st, sym(&(q_t - &s_t * &rinv_st)))
+        };
         let g = sym(&(b * rinv_bt));
         let dbl = doubling(&a_s, &g, &q_s, self.tolerance, self.max_iterations)?;
-        let x = sym(&(x0 + dbl.x));
+        let x = if alpha == 0.0 {
+            dbl.x
+        } else {
+            sym(&(x0 + dbl.x))
+        };
         let (x, residual, refinements) = self.refine(data, x)?;
         data.finish(x, residual, dbl.iterations, refinements)
     }
@@ -554,7 +571,11 @@ impl<'a> Data<'a> {
         Ok(Residual { matrix, relative })
     }
 
-    /// Gain, poles and residual of a refined `X`; fails unless the loop is stable.
+    /// Gain, poles and residual of a refined `X`; fails unless the loop is
+    /// stable. `X` proves it by itself when `X - Ac' X Ac` is safely
+    /// positive definite (see `lyapunov_certificate.rs`), and the poles are
+    /// then computed only on request; otherwise they are computed here and
+    /// their largest modulus decides.
     fn finish(
         &self,
         x: DMatrix<f64>,
@@ -563,13 +584,21 @@ impl<'a> Data<'a> {
         refinements: usize,
     ) -> Result<RiccatiSolution> {
         let gain = self.gain(&x)?;
-        let poles = eigenvalues(&(self.a - self.b * &gain), Order::DecreasingModulus)?;
-        let radius = spectral_radius(&poles);
-        if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
-            return Err(Error::NoStabilizingSolution {
-                reason: format!("closed-loop spectral radius {radius} is not below one"),
-            });
-        }
+        let closed = self.a - self.b * &gain;
+        // `X` itself is a Lyapunov matrix of the closed loop when the
+        // weight is definite; the eigenvalues decide otherwise
+        let poles = if proves_stable(&closed, &x, STABILITY_MARGIN) {
+            Poles::on_request(closed, Order::DecreasingModulus)
+        } else {
+            let poles = eigenvalues(&closed, Order::DecreasingModulus)?;
+            let radius = spectral_radius(&poles);
+            if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
+                return Err(Error::NoStabilizingSolution {
+                    reason: format!("closed-loop spectral radius {radius} is not below one"),
+                });
+            }
+            Poles::known(poles)
+        };
         Ok(RiccatiSolution {
             x,
             gain,
