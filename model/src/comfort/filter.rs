@@ -1,19 +1,13 @@
 //! A weighting applied to a sampled signal (design and measured error on [`Weighting::filter`]).
 
+mod recursion;
+
 use nalgebra::{DMatrix, Matrix2, Matrix4, Vector4};
 
 use super::Weighting;
 use crate::simulate::{InputHold, Sampled};
 use crate::{Error, Result, StateSpace, scale};
-
-/// The five taps `c[-2..=2]` of the interpolation correction.
-const CORRECTION: [f64; 5] = [
-    1.0 / 90.0,
-    -23.0 / 180.0,
-    37.0 / 30.0,
-    -23.0 / 180.0,
-    1.0 / 90.0,
-];
+use recursion::TwoStep;
 
 /// Records whose largest magnitude lies outside `2^±SAFE_EXPONENT` are
 /// filtered scaled by a power of two: inside, no intermediate of the
@@ -75,8 +69,10 @@ impl Weighting {
     /// interpolation, which the weighting's low pass attenuates.
     ///
     /// The recursion runs on the block-diagonal form of the realization (one
-    /// 2x2 block per second-order factor), so a sample costs about forty
-    /// multiply-adds.
+    /// 2x2 block per second-order factor, the blocks side by side as array
+    /// lanes) and steps two samples at a time by `Φ²`, reading the sample in
+    /// between off the state; the correction, the check of the record and
+    /// its peak are computed in the same single pass over the record.
     ///
     /// Before the record the signal is zero (the filter starts at rest); past
     /// its end it is continued linearly from its last two samples.
@@ -112,9 +108,13 @@ impl Weighting {
     /// # Ok::<(), lumped_model::Error>(())
     /// ```
     pub fn filter(self, signal: &[f64], fs: f64) -> Result<Vec<f64>> {
-        let peak = checked_peak(signal)?;
+        if signal.is_empty() {
+            checked_signal(signal)?;
+        }
         let minimum = self.min_sampling_rate();
         if !(fs.is_finite() && fs >= minimum) {
+            // a bad record is reported before a bad rate
+            checked_signal(signal)?;
             return Err(Error::SamplingRateTooLow {
                 fs,
                 minimum,
@@ -123,8 +123,22 @@ impl Weighting {
         }
         let modal = block_diagonal(&self.state_space())?;
         let sampled = Sampled::new(&modal, 1.0 / fs, InputHold::Linear)?;
+        let recursion = TwoStep::new(&sampled, &modal.c).ok_or_else(|| Error::Unsupported {
+            reason: format!(
+                "a weighting of {} states; the filter takes at most {}",
+                modal.n_states(),
+                2 * recursion::LANES
+            ),
+        })?;
+        // The record is checked while it is filtered: most records need no
+        // scaling, and one that is not finite or needs it is run again.
+        let (out, scan) = recursion.run(signal);
+        if !scan.finite {
+            checked_signal(signal)?;
+        }
         // The filter is linear: a record beyond 2^±SAFE_EXPONENT is run
         // scaled by a power of two (exact) and the output scaled back.
+        let peak = scan.peak;
         let e = scale::exponent(peak);
         let shift = if e > SAFE_EXPONENT {
             e - SAFE_EXPONENT
@@ -133,27 +147,15 @@ impl Weighting {
         } else {
             0
         };
-        let scaled: Vec<f64>;
-        let input = if shift == 0 {
-            signal
-        } else {
-            scaled = signal.iter().map(|v| scale::ldexp(*v, -shift)).collect();
-            &scaled
-        };
-        let corrected = interpolation_corrected(input);
-        let (mut out, not_finite) = match modal.n_states() {
-            6 => run::<3>(&sampled, &modal.c, corrected, input.len()),
-            _ => run::<4>(&sampled, &modal.c, corrected, input.len()),
-        };
-        if shift != 0 {
-            out.iter_mut().for_each(|y| *y = scale::ldexp(*y, shift));
+        if shift == 0 {
+            // |x| < 2^501: neither the state nor the output can overflow
+            return Ok(out);
         }
-        let first_bad = if not_finite || shift != 0 {
-            out.iter().position(|y| !y.is_finite())
-        } else {
-            None
-        };
-        match first_bad {
+        drop(out);
+        let scaled: Vec<f64> = signal.iter().map(|v| scale::ldexp(*v, -shift)).collect();
+        let (mut out, _) = recursion.run(&scaled);
+        out.iter_mut().for_each(|y| *y = scale::ldexp(*y, shift));
+        match out.iter().position(|y| !y.is_finite()) {
             Some(k) => Err(Error::Unsupported {
                 reason: format!(
                     "the weighted signal overflows f64 at sample {k} (input peak {peak:e}); scale the record"
@@ -180,59 +182,6 @@ pub(super) fn checked_signal(signal: &[f64]) -> Result<()> {
         }),
         None => Ok(()),
     }
-}
-
-/// The five-tap correction of the samples `w` (`w[2]` the centre).
-fn tap(w: [f64; 5]) -> f64 {
-    CORRECTION[0] * (w[0] + w[4]) + CORRECTION[1] * (w[1] + w[3]) + CORRECTION[2] * w[2]
-}
-
-/// The record with the five-tap correction applied, computed as it is
-/// read (no copy of the record): two zeros before it (at rest) and its
-/// linear continuation after it.
-fn interpolation_corrected(x: &[f64]) -> impl Iterator<Item = f64> + '_ {
-    let n = x.len();
-    let last = x[n - 1];
-    let slope = if n > 1 { last - x[n - 2] } else { 0.0 };
-    let padded = move |i: usize| match i {
-        0 | 1 => 0.0,
-        i if i < n + 2 => x[i - 2],
-        i => last + slope * (i - n - 1) as f64,
-    };
-    let edge = move |k: usize| tap(std::array::from_fn(|j| padded(k + j)));
-    // the windows of the record itself need no padding: centres 2..n-2
-    let (head, tail) = if n >= 5 {
-        (0..2, n - 2..n)
-    } else {
-        (0..n, 0..0)
-    };
-    head.map(edge)
-        .chain(x.windows(5).map(|w| tap([w[0], w[1], w[2], w[3], w[4]])))
-        .chain(tail.map(edge))
-}
-
-/// Peak magnitude of a non-empty, finite `signal`, in one pass of four
-/// independent lanes; fails as [`checked_signal`].
-fn checked_peak(signal: &[f64]) -> Result<f64> {
-    let mut peak = [0.0_f64; 4];
-    // x * 0 is 0 for a finite x and NaN otherwise: the sum stays 0 exactly
-    // for a finite record
-    let mut finite = [0.0_f64; 4];
-    let mut chunks = signal.chunks_exact(4);
-    for chunk in &mut chunks {
-        for lane in 0..4 {
-            peak[lane] = peak[lane].max(chunk[lane].abs());
-            finite[lane] += chunk[lane] * 0.0;
-        }
-    }
-    for (lane, &v) in chunks.remainder().iter().enumerate() {
-        peak[lane] = peak[lane].max(v.abs());
-        finite[lane] += v * 0.0;
-    }
-    if signal.is_empty() || finite.iter().any(|&s| s != 0.0) {
-        checked_signal(signal)?;
-    }
-    Ok(peak.into_iter().fold(0.0, f64::max))
 }
 
 /// The cascade realization (block lower triangular, 2x2 blocks with
@@ -301,106 +250,5 @@ fn block_diagonal(sys: &StateSpace) -> Result<StateSpace> {
     StateSpace::new(a, &t_inv * &sys.b, &sys.c * &t, sys.d.clone())
 }
 
-/// The first-order-hold recursion `x[k+1] = Φ x[k] + Γa v[k] + Γb v[k+1]`,
-/// `y[k] = C x[k]` (`D = 0` for every weighting), block by block on the
-/// block-diagonal `Φ` (`B` 2x2 blocks), in the state `z[k] = x[k] - Γb v[k]`:
-/// `z[k+1] = Φ z[k] + (Φ Γb + Γa) v[k]`, `y[k] = C z[k] + C Γb v[k]`, which
-/// needs one input sample per step. Each block is turned by the scaled
-/// rotation `T_b = [c; c⊥]' / |c|²` of its output row `c`, whose condition
-/// number is 1, so that its output is its first state (no product for
-/// `y`); the blocks are the lanes of arrays, one update for all of them.
-/// `v` yields the corrected record (one value a sample, at least one);
-/// returns the output and whether a sample is not finite.
-fn run<const B: usize>(
-    sampled: &Sampled,
-    c: &DMatrix<f64>,
-    mut v: impl Iterator<Item = f64>,
-    n: usize,
-) -> (Vec<f64>, bool) {
-    let phi: [[f64; 4]; B] = std::array::from_fn(|b| {
-        let r = 2 * b;
-        [
-            sampled.phi[(r, r)],
-            sampled.phi[(r, r + 1)],
-            sampled.phi[(r + 1, r)],
-            sampled.phi[(r + 1, r + 1)],
-        ]
-    });
-    let column = |m: &DMatrix<f64>| -> [[f64; 2]; B] {
-        std::array::from_fn(|b| [m[(2 * b, 0)], m[(2 * b + 1, 0)]])
-    };
-    let g0 = column(&sampled.b0);
-    let g1 = sampled.b1.as_ref().map_or([[0.0; 2]; B], column);
-    let c: [[f64; 2]; B] = std::array::from_fn(|b| [c[(0, 2 * b)], c[(0, 2 * b + 1)]]);
-    let input: [[f64; 2]; B] = std::array::from_fn(|b| {
-        let p = &phi[b];
-        [
-            p[0] * g1[b][0] + p[1] * g1[b][1] + g0[b][0],
-            p[2] * g1[b][0] + p[3] * g1[b][1] + g0[b][1],
-        ]
-    });
-    let direct: f64 = (0..B)
-        .map(|b| c[b][0] * g1[b][0] + c[b][1] * g1[b][1])
-        .sum();
-    // in the coordinates w = T^-1 z, T^-1 = [[c0, c1], [-c1, c0]]:
-    // Φ' = T^-1 Φ T, input' = T^-1 input, C' = [1, 0]
-    let rotate = |b: usize, u: [f64; 2]| {
-        [
-            c[b][0] * u[0] + c[b][1] * u[1],
-            c[b][0] * u[1] - c[b][1] * u[0],
-        ]
-    };
-    let mut p = [[0.0; B]; 4];
-    let mut g = [[0.0; B]; 2];
-    for b in 0..B {
-        let s = c[b][0] * c[b][0] + c[b][1] * c[b][1];
-        if s == 0.0 {
-            continue; // a block the output does not see: it stays out
-        }
-        // columns of Φ T = Φ [c0, c1]' / s and Φ [-c1, c0]' / s
-        let f = &phi[b];
-        let t0 = [
-            (f[0] * c[b][0] + f[1] * c[b][1]) / s,
-            (f[2] * c[b][0] + f[3] * c[b][1]) / s,
-        ];
-        let t1 = [
-            (f[1] * c[b][0] - f[0] * c[b][1]) / s,
-            (f[3] * c[b][0] - f[2] * c[b][1]) / s,
-        ];
-        let (r0, r1) = (rotate(b, t0), rotate(b, t1));
-        [p[0][b], p[2][b], p[1][b], p[3][b]] = [r0[0], r0[1], r1[0], r1[1]];
-        [g[0][b], g[1][b]] = rotate(b, input[b]);
-    }
-    let Some(v0) = v.next() else {
-        return (Vec::new(), false);
-    };
-    let start: [[f64; 2]; B] = std::array::from_fn(|b| rotate(b, [-g1[b][0] * v0, -g1[b][1] * v0]));
-    let mut w0: [f64; B] = std::array::from_fn(|b| start[b][0]);
-    let mut w1: [f64; B] = std::array::from_fn(|b| start[b][1]);
-    let mut not_finite = false;
-    let mut out = Vec::with_capacity(n);
-    // the corrected record in stack chunks: the recursion itself is a plain
-    // loop over a slice
-    let mut chunk = [0.0; 256];
-    let mut v = std::iter::once(v0).chain(v).take(n);
-    loop {
-        let mut len = 0;
-        for (slot, value) in chunk.iter_mut().zip(&mut v) {
-            *slot = value;
-            len += 1;
-        }
-        if len == 0 {
-            break;
-        }
-        for &vk in &chunk[..len] {
-            let y = w0.iter().fold(direct * vk, |y, w| y + w);
-            not_finite |= !y.is_finite();
-            let next0: [f64; B] =
-                std::array::from_fn(|b| p[0][b] * w0[b] + p[1][b] * w1[b] + g[0][b] * vk);
-            w1 = std::array::from_fn(|b| p[2][b] * w0[b] + p[3][b] * w1[b] + g[1][b] * vk);
-            w0 = next0;
-            out.push(y);
-        }
-    }
-    (out, not_finite)
-}
+#[cfg(test)]
+mod tests;
