@@ -72,7 +72,7 @@ impl TwoStep {
     /// when the realization has more blocks than [`LANES`].
     pub(super) fn new(sampled: &Sampled, c: &DMatrix<f64>) -> Option<Self> {
         let n = sampled.phi.nrows();
-        if n % 2 != 0 || n / 2 > LANES {
+        if !n.is_multiple_of(2) || n / 2 > LANES {
             return None;
         }
         let blocks = n / 2;
@@ -247,21 +247,22 @@ impl Lanes {
     fn fold(&mut self, x: &[f64]) {
         let mut chunks = x.chunks_exact(4);
         for chunk in &mut chunks {
-            for lane in 0..4 {
-                let a = chunk[lane].abs();
-                // NaN is ignored here and caught by `finite`
-                if a > self.peak[lane] {
-                    self.peak[lane] = a;
-                }
-                self.finite[lane] += chunk[lane] * 0.0;
+            for (lane, &v) in chunk.iter().enumerate() {
+                self.take(lane, v);
             }
         }
         for (lane, &v) in chunks.remainder().iter().enumerate() {
-            if v.abs() > self.peak[lane] {
-                self.peak[lane] = v.abs();
-            }
-            self.finite[lane] += v * 0.0;
+            self.take(lane, v);
         }
+    }
+
+    #[inline(always)]
+    fn take(&mut self, lane: usize, v: f64) {
+        // NaN is ignored here and caught by `finite`
+        if v.abs() > self.peak[lane] {
+            self.peak[lane] = v.abs();
+        }
+        self.finite[lane] += v * 0.0;
     }
 
     fn finish(&self) -> Scan {
