@@ -147,16 +147,18 @@ impl TwoStep {
     /// chunk as the recursion needs it, so the record is read once.
     pub(super) fn run(&self, x: &[f64]) -> (Vec<f64>, Scan) {
         let n = x.len();
-        let mut out = vec![0.0; n];
+        // filled chunk by chunk from the stack (no zeroing of the record)
+        let mut out = Vec::with_capacity(n);
         let mut scan = Lanes::default();
-        let mut v = [0.0; CHUNK];
+        let (mut v, mut y) = ([0.0; CHUNK], [0.0; CHUNK]);
         let (mut z0, mut z1) = ([0.0; LANES], [0.0; LANES]);
-        for (i, y) in out.chunks_mut(CHUNK).enumerate() {
-            let start = i * CHUNK;
-            let v = &mut v[..y.len()];
+        let mut start = 0;
+        while start < n {
+            let len = CHUNK.min(n - start);
+            let (v, y) = (&mut v[..len], &mut y[..len]);
             corrected(x, start, v);
-            scan.fold(&x[start..start + y.len()]);
-            if i == 0 {
+            scan.fold(&x[start..start + len]);
+            if start == 0 {
                 z0 = std::array::from_fn(|b| self.start[0][b] * v[0]);
                 z1 = std::array::from_fn(|b| self.start[1][b] * v[0]);
             }
@@ -166,8 +168,10 @@ impl TwoStep {
             }
             // only the last chunk can be odd: its last sample needs no update
             if let [y] = pairs.into_remainder() {
-                *y = sum(&z0) + self.direct * v[v.len() - 1];
+                *y = sum(&z0) + self.direct * v[len - 1];
             }
+            out.extend_from_slice(y);
+            start += len;
         }
         (out, scan.finish())
     }
