@@ -43,11 +43,10 @@ pub(super) struct Scan {
 /// of its output (see [`TwoStep::new`]).
 #[derive(Debug, Clone)]
 pub(super) struct TwoStep {
-    /// First rows of the blocks of `Φ'` and input `g'` (output of the
-    /// intermediate sample).
+    /// The first rows of the blocks of `Φ'` (with `g[0]`, the output of the
+    /// sample between two steps).
     p0: [f64; LANES],
     p1: [f64; LANES],
-    g0: [f64; LANES],
     /// The blocks of `Φ'²`, row-major.
     q: [[f64; LANES]; 4],
     /// The input of the first of the two samples, `Φ' g'`.
@@ -79,7 +78,6 @@ impl TwoStep {
         let mut me = TwoStep {
             p0: [0.0; LANES],
             p1: [0.0; LANES],
-            g0: [0.0; LANES],
             q: [[0.0; LANES]; 4],
             h: [[0.0; LANES]; 2],
             g: [[0.0; LANES]; 2],
@@ -127,7 +125,6 @@ impl TwoStep {
             let start = rotate([-g1[0], -g1[1]]);
             me.p0[b] = p[0];
             me.p1[b] = p[1];
-            me.g0[b] = g[0];
             me.q[0][b] = p[0] * p[0] + p[1] * p[2];
             me.q[1][b] = p[0] * p[1] + p[1] * p[3];
             me.q[2][b] = p[2] * p[0] + p[3] * p[2];
@@ -184,7 +181,7 @@ impl TwoStep {
         let (q, h, g) = (&self.q, &self.h, &self.g);
         // the first state of z[k+1]: its output, off the chain
         let mid: [f64; LANES] =
-            std::array::from_fn(|b| self.p0[b] * w0[b] + self.p1[b] * w1[b] + self.g0[b] * v0);
+            std::array::from_fn(|b| self.p0[b] * w0[b] + self.p1[b] * w1[b] + g[0][b] * v0);
         // the inputs are summed first, off the chain
         *z0 = std::array::from_fn(|b| {
             q[0][b] * w0[b] + (q[1][b] * w1[b] + (h[0][b] * v0 + g[0][b] * v1))
