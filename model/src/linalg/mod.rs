@@ -4,6 +4,9 @@
 //! buffer), `banded_lu` (the same for a banded complex matrix), `eigen` (eigenvalues from the Hessenberg form),
 //! `compression` (rank-revealing one-sided Jacobi compressions), `expm`
 //! (the matrix exponential), `inverse` (in-place Gauss-Jordan inversion),
+//! `modal_transfer` and `transfer` (frequency responses in modal
+//! coordinates, and the choice between them and the Hessenberg form),
+//! `modulus` (complex moduli without libm's `hypot`),
 //! `lyapunov` (continuous and discrete Lyapunov
 //! equations by Bartels-Stewart, and their factor form by Hammarling's
 //! method), `symmetric_eigen` (dense symmetric
@@ -25,8 +28,11 @@ pub(crate) mod expm;
 pub(crate) mod hessenberg_transfer;
 pub(crate) mod inverse;
 pub(crate) mod lyapunov;
+pub(crate) mod modal_transfer;
+pub(crate) mod modulus;
 pub(crate) mod svd;
 pub(crate) mod symmetric_eigen;
+pub(crate) mod transfer;
 pub(crate) mod tridiagonal;
 
 use nalgebra::DMatrix;
@@ -51,9 +57,22 @@ pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {
 /// matrix is scaled by a power of two (exact) before squaring, so the value
 /// equals `m.norm()` whenever that one is finite and not underflowed.
 pub(crate) fn frobenius(m: &DMatrix<f64>) -> f64 {
+    // The sum of squares is exact up to rounding unless it overflows or its
+    // terms underflow; only then is the copy scaled (most calls take one
+    // pass and no allocation).
+    let direct = m.norm();
+    if direct.is_finite() && direct >= NO_UNDERFLOW {
+        return direct;
+    }
     let scale = power_of_two_near(m.amax());
     (m / scale).norm() * scale
 }
+
+/// Frobenius norms from this one up have lost nothing to underflow that
+/// shows in their rounding: the squares that underflow (entries below
+/// `1e-154`) add less than `n^2 1e-308`, a fraction `n^2 1e-108` of the
+/// square of the norm.
+const NO_UNDERFLOW: f64 = 1e-100;
 
 /// The power of two closest below `x`, kept a normal number so that
 /// dividing by it is exact and finite (1 for zero or non-finite `x`).

@@ -141,17 +141,21 @@ impl SecondOrderForm {
     }
 
     /// Whether `frequencies` evaluations here cost fewer operations than
-    /// the balancing and Hessenberg reduction of the `2n` states and as
-    /// many Hessenberg evaluations, both counted as their loops run them
-    /// (the reduction `14/3 (2n)^3` with the accumulated reflections; a step
-    /// of the Hessenberg elimination takes a modulus, a division and a
-    /// branch besides its row operations, about 100 operations' time, as
-    /// measured on the 9-DoF and 100-mass models of the benchmarks).
-    pub(crate) fn cheaper_than_hessenberg(&self, frequencies: usize) -> bool {
+    /// on the state space: the balancing and Hessenberg reduction of the
+    /// `2n` states and as many Hessenberg evaluations, or, when
+    /// `linalg::transfer` would build it, the modal form's further `12
+    /// (2n)^3` and its `O(n)` evaluations (as that module estimates them).
+    /// The loops are counted as they run (the reduction `14/3 (2n)^3` with
+    /// the accumulated reflections; a step of the Hessenberg elimination
+    /// takes a modulus, a division and a branch besides its row operations,
+    /// about 100 operations' time, as measured on the 9-DoF and 100-mass
+    /// models of the benchmarks).
+    pub(crate) fn cheaper_than_state_space(&self, frequencies: usize) -> bool {
         let (p, m) = self.d.shape();
         let n = self.lu.order() as f64;
         let states = 2.0 * n;
         let (pf, mf) = (p as f64, m as f64);
+        let f = frequencies as f64;
         let reduction = 14.0 / 3.0 * states.powi(3) + 2.0 * states * states * (pf + mf + 5.0);
         let steps = 100.0 * states;
         let hessenberg = steps
@@ -160,13 +164,20 @@ impl SecondOrderForm {
             } else {
                 4.0 * states * states * (1.0 + mf) + 2.0 * pf * mf * states
             };
+        let mut state_space = reduction + f * hessenberg;
+        // linalg::transfer's own test for building the modal form
+        let modal = states * (10.0 + 6.0 * mf * pf);
+        let listed = 4.0 * (mf.min(pf) + 1.0) * states * states + 8.0 * states * mf * pf;
+        let extra = 12.0 * states.powi(3);
+        if f * (listed - modal) > 2.0 * extra {
+            state_space = state_space.min(reduction + extra + f * modal);
+        }
         let (lower, upper) = self.lu.bandwidths();
         let (factor, solve) = banded_lu::flops(self.lu.order(), lower, upper);
         let terms = self.terms.len() as f64;
         let banded =
             factor + terms * (pf.min(mf) * solve + (pf + mf) * n * 4.0 + pf * mf * n * 8.0);
-        let f = frequencies as f64;
-        f * banded < reduction + f * hessenberg
+        f * banded < state_space
     }
 
     /// `C (j omega I - A)^-1 B + D`, or `None` when this path cannot vouch
@@ -414,7 +425,7 @@ mod tests {
         assert!(SecondOrderForm::detect(&discrete).is_none());
         // a long chain is cheaper banded at any number of frequencies
         let long = SecondOrderForm::detect(&chain(100, true)).expect("second order");
-        assert!(long.cheaper_than_hessenberg(1) && long.cheaper_than_hessenberg(1000));
+        assert!(long.cheaper_than_state_space(1) && long.cheaper_than_state_space(1000));
     }
 
     /// The benchmark's chain of 100 masses at every 37th of its 1000
@@ -474,7 +485,7 @@ mod tests {
             .collect();
         let omega = [0.05, natural[0], 0.2, natural[1], natural[2], 1.1];
         let mut form = SecondOrderForm::detect(&sys).expect("second order");
-        assert!(form.cheaper_than_hessenberg(omega.len()));
+        assert!(form.cheaper_than_state_space(omega.len()));
         for &w in &natural {
             assert!(form.transfer(w).is_none(), "{w}");
         }
