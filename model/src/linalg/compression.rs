@@ -73,7 +73,7 @@ pub(crate) fn orthogonalize_columns(x: &DMatrix<f64>) -> Result<(DMatrix<f64>, V
     // Columns this small are zero to working precision; rotating their
     // rounding noise would never end.
     let negligible = (f64::EPSILON * w.norm()).powi(2);
-    let tol = f64::EPSILON * (w.nrows() as f64).sqrt();
+    let tol2 = f64::EPSILON * f64::EPSILON * w.nrows() as f64;
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
         // Squared column norms, exact at the start of each sweep and updated
@@ -85,16 +85,14 @@ pub(crate) fn orthogonalize_columns(x: &DMatrix<f64>) -> Result<(DMatrix<f64>, V
                 if alpha <= negligible || beta <= negligible {
                     continue;
                 }
-                let gamma = w.column(i).dot(&w.column(j));
-                if gamma.abs() <= tol * (alpha * beta).sqrt() {
+                let gamma = dot_columns(&w, i, j);
+                // |gamma| <= tol sqrt(alpha beta), squared: both sides are
+                // far from overflow and underflow after the scaling above
+                if gamma * gamma <= tol2 * (alpha * beta) {
                     continue;
                 }
                 rotated = true;
-                // The smaller root t of t^2 + 2 zeta t - 1 = 0 zeroes the
-                // inner product of the rotated pair.
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
-                let c = 1.0 / t.hypot(1.0);
+                let (c, t) = rotation_of(alpha, beta, gamma);
                 rotate_pair(&mut w, i, j, c, c * t);
                 rotate_pair(&mut rotation, i, j, c, c * t);
                 norms[i] = alpha - t * gamma;
@@ -107,6 +105,38 @@ pub(crate) fn orthogonalize_columns(x: &DMatrix<f64>) -> Result<(DMatrix<f64>, V
         }
     }
     Err(svd_failure(MAX_SWEEPS))
+}
+
+/// The cosine `c` and tangent `t` of the Jacobi rotation that makes a
+/// column pair with squared norms `alpha`, `beta` and inner product `gamma`
+/// (non-zero) orthogonal: `t` is the smaller root of `t^2 + 2 zeta t - 1 = 0`,
+/// `zeta = (beta - alpha) / (2 gamma)`.
+///
+/// `sqrt(1 + zeta^2)` instead of `hypot` (the rotations are most of the
+/// Jacobi time and `hypot` is several times slower than a square root; the
+/// difference is one rounding in the rotation, which stays orthogonal to
+/// working precision either way); for `|zeta|` beyond `1e150` the square
+/// would overflow and `t = 1 / (2 zeta)` is exact to working precision.
+fn rotation_of(alpha: f64, beta: f64, gamma: f64) -> (f64, f64) {
+    let zeta = (beta - alpha) / (2.0 * gamma);
+    let t = if zeta.abs() < 1e150 {
+        zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+    } else {
+        0.5 / zeta
+    };
+    // |t| <= 1: no overflow
+    (1.0 / (1.0 + t * t).sqrt(), t)
+}
+
+/// Inner product of columns `i` and `j` of `m`, over the column-major slices.
+fn dot_columns(m: &DMatrix<f64>, i: usize, j: usize) -> f64 {
+    let rows = m.nrows();
+    let data = m.as_slice();
+    let (x, y) = (
+        &data[i * rows..(i + 1) * rows],
+        &data[j * rows..(j + 1) * rows],
+    );
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
 }
 
 /// Columns `(i, j)` (`i < j`) of `m` replaced by `(c m_i - s m_j, s m_i + c m_j)`.

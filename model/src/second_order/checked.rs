@@ -3,7 +3,7 @@
 //! Every analysis of a [`SecondOrderModel`] starts here, so that a generated
 //! model and the runtime struct fail in the same way on the same defect.
 
-use nalgebra::{Cholesky, DMatrix, Dyn};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 use crate::{Error, OutputMap, Result, SecondOrderModel, check};
 
@@ -130,6 +130,9 @@ pub(crate) struct CheckedModel {
     pub out: OutputMap,
     /// Cholesky factor of `M`.
     pub chol: Cholesky<f64, Dyn>,
+    /// The diagonal of that factor, `sqrt(m_ii)`, when `M` is diagonal: `M^-1 X`
+    /// is then two divisions an entry instead of two triangular solves.
+    diagonal_root: Option<DVector<f64>>,
     /// Coordinate names.
     pub coordinate_names: Vec<String>,
     /// Output names.
@@ -153,6 +156,7 @@ impl CheckedModel {
         check::symmetric("C", &c)?;
         check::symmetric("K", &k)?;
         let chol = cholesky_spd("M", &m)?;
+        let diagonal_root = is_diagonal(&m).then(|| chol.l_dirty().diagonal());
         let out = model.outputs();
         output_map(&out, n, n_w, n_u)?;
         let coordinate_names = super::owned_names(model.coordinate_names());
@@ -171,6 +175,7 @@ impl CheckedModel {
             fu,
             out,
             chol,
+            diagonal_root,
             coordinate_names,
             output_names,
             w_names,
@@ -184,6 +189,19 @@ impl CheckedModel {
 
     /// `M^-1 X` through the Cholesky factor.
     pub(crate) fn solve(&self, x: &DMatrix<f64>) -> DMatrix<f64> {
-        self.chol.solve(x)
+        match &self.diagonal_root {
+            // the two triangular solves with a diagonal factor, entry by
+            // entry: `(x / l) / l`, the same roundings as `Cholesky::solve`
+            Some(root) => {
+                let mut y = x.clone();
+                for mut column in y.column_iter_mut() {
+                    for (v, l) in column.iter_mut().zip(root.iter()) {
+                        *v = *v / l / l;
+                    }
+                }
+                y
+            }
+            None => self.chol.solve(x),
+        }
     }
 }

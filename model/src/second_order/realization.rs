@@ -30,6 +30,7 @@
 use nalgebra::DMatrix;
 
 use super::checked::CheckedModel;
+use crate::state_space::Names;
 use crate::{Error, Result, SecondOrderModel, StateSpace};
 
 /// Relative size below which a net `w'` coefficient of an output counts as
@@ -101,12 +102,12 @@ pub(crate) fn physical<S: SecondOrderModel + ?Sized>(original: &S) -> Result<Sta
         ],
     );
     let c = common.output_matrix(&model);
-    let states = state_names(&model, |q| format!("{q}'"));
-    StateSpace::new(common.a, b, c, d)?.with_names(
-        states,
-        original.physical_input_names(),
-        &model.output_names,
-    )
+    let names = Names {
+        states: state_names(&model, |q| format!("{q}'")),
+        inputs: original.physical_input_names(),
+        outputs: model.output_names,
+    };
+    StateSpace::new_named(common.a, b, c, d, names)
 }
 
 /// Proper realization: states `[q; q' + M^-1 Cw w]`, inputs `[w; u]`.
@@ -135,12 +136,12 @@ pub(crate) fn proper<S: SecondOrderModel + ?Sized>(original: &S) -> Result<State
         ],
     );
     let c = common.output_matrix(&model);
-    let states = state_names(&model, |q| format!("v({q})"));
-    StateSpace::new(common.a, b, c, d)?.with_names(
-        states,
-        original.proper_input_names(),
-        &model.output_names,
-    )
+    let names = Names {
+        states: state_names(&model, |q| format!("v({q})")),
+        inputs: original.proper_input_names(),
+        outputs: model.output_names,
+    };
+    StateSpace::new_named(common.a, b, c, d, names)
 }
 
 /// The coordinate names followed by the name `rate` gives each coordinate's second state.

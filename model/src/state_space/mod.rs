@@ -128,6 +128,32 @@ impl StateSpace {
         Ok(sys)
     }
 
+    /// A continuous system with the names `names`, the matrices and the
+    /// names checked once (as [`new`](Self::new) followed by `named`,
+    /// without generating the default names first).
+    pub(crate) fn new_named(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+        names: Names,
+    ) -> Result<Self> {
+        let empty = Names {
+            states: Vec::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+        };
+        Self {
+            a,
+            b,
+            c,
+            d,
+            ts: None,
+            names: empty,
+        }
+        .named(names)
+    }
+
     /// A continuous system with default names, without any check (for
     /// copies of matrices whose shapes are fixed by their types).
     pub(crate) fn unchecked(
