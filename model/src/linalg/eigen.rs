@@ -45,11 +45,11 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>, order: Order) -> Result<Vec<Complex<
     } else {
         power_of_two_near(amax)
     };
-    let mut balanced = a / scale;
+    let mut balanced = if scale == 1.0 { a.clone() } else { a / scale };
     balance_matrix(&mut balanced);
     // eigenvalues only, from the Hessenberg form; the Schur form (with its
     // retry) when that iteration does not converge
-    let raw = match hessenberg_eigenvalues(&Hessenberg::new(balanced.clone()).h()) {
+    let raw = match hessenberg_eigenvalues(hessenberg_form_of(&balanced)) {
         Some(values) => values,
         None => quasi_triangular_eigenvalues(&real_schur_form(balanced)?),
     };
@@ -58,15 +58,25 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>, order: Order) -> Result<Vec<Complex<
         Order::AscendingReal => {
             values.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
         }
-        Order::DecreasingModulus => values.sort_by(|x, y| {
-            y.norm()
-                .total_cmp(&x.norm())
-                .then(x.re.total_cmp(&y.re))
-                .then(x.im.total_cmp(&y.im))
-        }),
+        Order::DecreasingModulus => {
+            // each modulus (a hypot) once, not at every comparison
+            let mut keyed: Vec<(f64, Complex<f64>)> =
+                values.iter().map(|z| (z.norm(), *z)).collect();
+            keyed.sort_by(|(nx, x), (ny, y)| {
+                ny.total_cmp(nx)
+                    .then(x.re.total_cmp(&y.re))
+                    .then(x.im.total_cmp(&y.im))
+            });
+            values = keyed.into_iter().map(|(_, z)| z).collect();
+        }
     }
-    // Finite entries near f64::MAX can have eigenvalues (or moduli) beyond it.
-    if values.iter().any(|z| !z.norm().is_finite()) {
+    // Finite entries near f64::MAX can have eigenvalues (or moduli) beyond
+    // it; below MAX / 2 in both parts the modulus is finite without a hypot.
+    let overflows = |z: &Complex<f64>| {
+        !(z.re.is_finite() && z.im.is_finite())
+            || (z.re.abs().max(z.im.abs()) > f64::MAX / 2.0 && !z.norm().is_finite())
+    };
+    if values.iter().any(overflows) {
         return Err(Error::Unsupported {
             reason: "an eigenvalue's modulus overflows f64".to_owned(),
         });
@@ -124,16 +134,15 @@ fn householder(n: usize) -> DMatrix<f64> {
 /// about a third of the work of a Schur form with its vectors. `None` after
 /// 30 iterations on one eigenvalue (the caller then falls back to the Schur
 /// form with its retry).
-fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
-    let n = h.nrows();
+///
+/// The divisions of each reflector are two reciprocals (of `s` and of
+/// `p + s`) and its normalization by `|p| + |q| + |r|` is skipped where the
+/// squares cannot overflow or underflow: the reflector chain is the
+/// latency of a sweep.
+fn hessenberg_eigenvalues(h: RowMajor1) -> Option<Vec<Complex<f64>>> {
+    let RowMajor1 { n, data: mut a } = h;
     // 1-based indices as in the published algorithm, row-major
     let w = n + 1;
-    let mut a = vec![0.0; w * w];
-    for i in 1..=n {
-        for j in i.saturating_sub(1).max(1)..=n {
-            a[i * w + j] = h[(i - 1, j - 1)];
-        }
-    }
     let at = |i: usize, j: usize| i * w + j;
     let mut wr = vec![0.0; w];
     let mut wi = vec![0.0; w];
@@ -217,9 +226,10 @@ fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
                 q = a[at(m + 1, m + 1)] - z - r0 - s0;
                 r = a[at(m + 2, m + 1)];
                 let s = p.abs() + q.abs() + r.abs();
-                p /= s;
-                q /= s;
-                r /= s;
+                let inv = 1.0 / s;
+                p *= inv;
+                q *= inv;
+                r *= inv;
                 if m == l {
                     break;
                 }
@@ -247,10 +257,15 @@ fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
                         0.0
                     };
                     x = p.abs() + q.abs() + r.abs();
-                    if x != 0.0 {
-                        p /= x;
-                        q /= x;
-                        r /= x;
+                    // normalized only where the squares below could
+                    // overflow or underflow
+                    if x != 0.0 && !(SAFE_LOW..=SAFE_HIGH).contains(&x) {
+                        let inv = 1.0 / x;
+                        p *= inv;
+                        q *= inv;
+                        r *= inv;
+                    } else {
+                        x = 1.0;
                     }
                 }
                 let norm = (p * p + q * q + r * r).sqrt();
@@ -264,11 +279,13 @@ fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
                         a[at(k, k - 1)] = -s * x;
                     }
                     p += s;
-                    x = p / s;
-                    y = q / s;
-                    let z = r / s;
-                    q /= p;
-                    r /= p;
+                    let inv_s = 1.0 / s;
+                    x = p * inv_s;
+                    y = q * inv_s;
+                    let z = r * inv_s;
+                    let inv_p = 1.0 / p;
+                    q *= inv_p;
+                    r *= inv_p;
                     // rows k, k+1 (and k+2) over columns k..=nn, as slices
                     let (head, tail) = a.split_at_mut((k + 1) * w);
                     let row0 = &mut head[k * w + k..k * w + nn + 1];
@@ -313,6 +330,34 @@ fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
         .iter()
         .all(|z| z.re.is_finite() && z.im.is_finite())
         .then_some(values)
+}
+
+/// Sums `|p| + |q| + |r|` inside this range need no normalization before
+/// the squares of the reflector are summed.
+const SAFE_LOW: f64 = 1e-140;
+const SAFE_HIGH: f64 = 1e140;
+
+/// An upper Hessenberg matrix of order `n`, row-major with 1-based indices
+/// as in the published iteration: entry `(i, j)`, `1 <= i, j <= n`, at
+/// `i * (n + 1) + j`; row and column 0 are padding.
+struct RowMajor1 {
+    n: usize,
+    data: Vec<f64>,
+}
+
+/// The Hessenberg form of the square, non-empty `a` in the layout of
+/// [`hessenberg_eigenvalues`].
+fn hessenberg_form_of(a: &DMatrix<f64>) -> RowMajor1 {
+    let h = Hessenberg::new(a.clone()).h();
+    let n = h.nrows();
+    let w = n + 1;
+    let mut data = vec![0.0; w * w];
+    for i in 1..=n {
+        for j in i.saturating_sub(1).max(1)..=n {
+            data[i * w + j] = h[(i - 1, j - 1)];
+        }
+    }
+    RowMajor1 { n, data }
 }
 
 /// Eigenvalues of an upper quasi-triangular matrix (1x1 and 2x2 diagonal blocks).
@@ -397,7 +442,7 @@ mod tests {
             for scale in [1e-6, 1.0, 1e6] {
                 let a = DMatrix::from_fn(n, n, |_, _| next() * scale);
                 // the iteration itself converges (no fallback to the Schur form)
-                assert!(hessenberg_eigenvalues(&Hessenberg::new(a.clone()).h()).is_some());
+                assert!(hessenberg_eigenvalues(hessenberg_form_of(&a)).is_some());
                 let got = eigenvalues(&a, Order::AscendingReal)?;
                 let want = by_schur(&a);
                 let d = max_distance(&got, &want);
@@ -406,6 +451,66 @@ mod tests {
                     "n = {n}, scale {scale}: {d:e}"
                 );
             }
+        }
+        Ok(())
+    }
+
+    /// Entries far from one reach the iteration unscaled (only beyond
+    /// `2^500` is the matrix scaled): the reflectors whose `|p| + |q| + |r|`
+    /// leaves the safe range are normalized, and the result is the Schur
+    /// form's to rounding.
+    #[test]
+    fn eigenvalue_only_iteration_at_extreme_scales() -> Result<()> {
+        let mut next = crate::linalg::test_uniform(20_261_222);
+        for n in [3, 8, 18] {
+            for scale in [2f64.powi(-490), 1e-150, 1e-60, 1e60, 1e150, 2f64.powi(490)] {
+                let a = DMatrix::from_fn(n, n, |_, _| next() * scale);
+                let mut balanced = a.clone();
+                balance_matrix(&mut balanced);
+                assert!(hessenberg_eigenvalues(hessenberg_form_of(&balanced)).is_some());
+                let got = eigenvalues(&a, Order::AscendingReal)?;
+                let want = by_schur(&a);
+                let d = max_distance(&got, &want);
+                assert!(
+                    d <= 1e-11 * scale * n as f64,
+                    "n = {n}, scale {scale:e}: {d:e}"
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The vehicle-crew state matrix's kind of spectrum (graded, from
+    /// 0.05 to 600 rad/s): a damped chain of masses from 5 kg to 2 t, whose
+    /// eigenvalues from the iteration match the Schur form's digit for
+    /// digit but the last few.
+    #[test]
+    fn eigenvalue_only_iteration_on_a_graded_damped_chain() -> Result<()> {
+        let masses = [5.0, 28.0, 8.6, 12.0, 50.0, 6000.0, 2000.0, 2000.0, 2000.0];
+        let n = masses.len();
+        let springs = [3e5, 5e5, 2e5, 1e5, 4e4, 2e5, 5e4, 1.5e7, 1.5e7];
+        let mut k = DMatrix::zeros(n, n);
+        for (i, &ks) in springs.iter().enumerate() {
+            k[(i, i)] += ks;
+            if i + 1 < n {
+                k[(i + 1, i + 1)] += ks;
+                k[(i, i + 1)] -= ks;
+                k[(i + 1, i)] -= ks;
+            }
+        }
+        let c = &k * 2e-3 + DMatrix::from_diagonal_element(n, n, 10.0);
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        for i in 0..n {
+            for j in 0..n {
+                a[(n + i, j)] = -k[(i, j)] / masses[i];
+                a[(n + i, n + j)] = -c[(i, j)] / masses[i];
+            }
+        }
+        let got = eigenvalues(&a, Order::AscendingReal)?;
+        let want = by_schur(&a);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).norm() <= 1e-12 * w.norm().max(1.0), "{g} vs {w}");
         }
         Ok(())
     }

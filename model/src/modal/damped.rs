@@ -174,15 +174,19 @@ fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
 }
 
 /// Sorted by natural frequency, then by imaginary part, conjugates dropped.
+///
+/// Each natural frequency (a `hypot`) is computed once, not at every comparison.
 fn collect(modes: impl Iterator<Item = DampedMode>) -> Vec<DampedMode> {
-    let mut modes: Vec<DampedMode> = modes.filter(|m| m.eigenvalue.im >= 0.0).collect();
-    modes.sort_by(|a, b| {
-        a.natural_frequency()
-            .total_cmp(&b.natural_frequency())
+    let mut keyed: Vec<(f64, DampedMode)> = modes
+        .filter(|m| m.eigenvalue.im >= 0.0)
+        .map(|m| (m.natural_frequency(), m))
+        .collect();
+    keyed.sort_by(|(wa, a), (wb, b)| {
+        wa.total_cmp(wb)
             .then(a.s.im.total_cmp(&b.s.im))
             .then(a.s.re.total_cmp(&b.s.re))
     });
-    modes
+    keyed.into_iter().map(|(_, m)| m).collect()
 }
 
 /// Modes of the continuous state matrix `a`, like MATLAB's `damp`.
