@@ -40,12 +40,13 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>, order: Order) -> Result<Vec<Complex<
     }
     let amax = a.amax();
     // Scaled only far from one, so that ordinary matrices keep every bit.
-    let scale = if (2f64.powi(-500)..=2f64.powi(500)).contains(&amax) {
+    let ordinary = (2f64.powi(-500)..=2f64.powi(500)).contains(&amax);
+    let scale = if ordinary {
         1.0
     } else {
         power_of_two_near(amax)
     };
-    let mut balanced = if scale == 1.0 { a.clone() } else { a / scale };
+    let mut balanced = if ordinary { a.clone() } else { a / scale };
     balance_matrix(&mut balanced);
     // eigenvalues only, from the Hessenberg form; the Schur form (with its
     // retry) when that iteration does not converge
