@@ -123,3 +123,76 @@ lumped::model! {
         outputs { travel: sa - cab }
     }
 }
+
+// Two models outside the paper's family, for the rows "U5" and "U12": two
+// inputs (the floor or road displacement `w`, the actuator force `u`) and two
+// outputs (the seat travel first, then a second deflection), so that the
+// closed-loop step of the design loop is a two-input, two-output system.
+// Kept in step with `UNSEEN` in `benches/compare/params.py`.
+
+lumped::model! {
+    /// Three-mass occupant on a cushioned, actuated seat on a base that
+    /// sits on the floor through stiff mounts (5 DoF); outputs the seat
+    /// travel over the base and the head over the seat.
+    pub struct SeatU5 {
+        params {
+            m: [4.2, 31.0, 15.5],
+            k: [220_000.0, 150_000.0, 75_000.0],
+            c: [420.0, 780.0, 1_100.0],
+            ms: 14.0, mb: 22.0,
+            ks: 22_000.0, cs: 350.0, kb: 2_400_000.0, cb: 3_500.0,
+        }
+        dofs { y[3]: mass(m), seat: mass(ms), base: mass(mb) }
+        inputs { w: displacement, u: force }
+        elements {
+            for i in 0..2 { spring_damper(k[i], c[i]) between y[i], y[i + 1]; }
+            spring_damper(k[2], c[2]) between y[2], seat;
+            spring_damper(ks, cs) between seat, base;
+            spring_damper(kb, cb) between base, w;
+            force(u) between seat, base;
+        }
+        outputs { travel: seat - base, head: y[0] - seat }
+    }
+}
+
+lumped::model! {
+    /// A cab vehicle (12 DoF): a three-mass occupant on an actuated seat in
+    /// a cab on mounts, an engine and a load on the chassis, two axles on
+    /// their springs, each on a tyre whose carcass meets the road `w`;
+    /// outputs the seat travel over the cab and the cab-mount deflection.
+    pub struct CabU12 {
+        params {
+            m: [4.2, 31.0, 15.5],
+            k: [220_000.0, 150_000.0, 75_000.0],
+            c: [420.0, 780.0, 1_100.0],
+            ms: 14.0, ks: 22_000.0, cs: 350.0,
+            mcab: 620.0, kcab: 350_000.0, ccab: 5_200.0,
+            meng: 780.0, keng: 1_200_000.0, ceng: 6_000.0,
+            mload: 2_500.0, kload: 3_000_000.0, cload: 9_000.0,
+            mch: 4_200.0,
+            max: [520.0, 880.0], ksus: [480_000.0, 900_000.0], csus: [18_000.0, 26_000.0],
+            mty: [60.0, 90.0], kty: [2_200_000.0, 4_000_000.0], cty: [1_500.0, 2_500.0],
+            kroad: [8_000_000.0, 12_000_000.0], croad: [3_000.0, 4_500.0],
+        }
+        dofs {
+            y[3]: mass(m), seat: mass(ms), cab: mass(mcab), engine: mass(meng),
+            load: mass(mload), chassis: mass(mch), axle[2]: mass(max), tyre[2]: mass(mty),
+        }
+        inputs { w: displacement, u: force }
+        elements {
+            for i in 0..2 { spring_damper(k[i], c[i]) between y[i], y[i + 1]; }
+            spring_damper(k[2], c[2]) between y[2], seat;
+            spring_damper(ks, cs) between seat, cab;
+            spring_damper(kcab, ccab) between cab, chassis;
+            spring_damper(keng, ceng) between engine, chassis;
+            spring_damper(kload, cload) between load, chassis;
+            for i in 0..2 {
+                spring_damper(ksus[i], csus[i]) between chassis, axle[i];
+                spring_damper(kty[i], cty[i]) between axle[i], tyre[i];
+                spring_damper(kroad[i], croad[i]) between tyre[i], w;
+            }
+            force(u) between seat, cab;
+        }
+        outputs { travel: seat - cab, mount: cab - chassis }
+    }
+}

@@ -292,6 +292,28 @@ fn family_entries() -> Vec<Entry> {
     ]
     .into_iter()
     .flatten()
+    .chain(unseen_entries())
+    .collect()
+}
+
+/// The design loop on two models outside the family, with two inputs and
+/// two outputs (`common::models::{SeatU5, CabU12}`).
+fn unseen_entries() -> Vec<Entry> {
+    use common::models::{CabU12, SeatU5};
+    [
+        run(
+            "U5 design loop seat 5 DoF",
+            || general::design_loop_two_outputs(&SeatU5::DEFAULT),
+            check_family,
+        ),
+        run(
+            "U12 design loop cab 12 DoF",
+            || general::design_loop_two_outputs(&CabU12::DEFAULT),
+            check_family,
+        ),
+    ]
+    .into_iter()
+    .flatten()
     .collect()
 }
 

@@ -120,3 +120,65 @@ FAMILY = {
     "D9 design loop 9 DoF": _seat9(),
     "D18 design loop 18 DoF": _seat18(),
 }
+
+# Two models outside the family (benches/common/models.rs, SeatU5 and
+# CabU12), for the rows "U5" and "U12": inputs [w, u] and two outputs, each
+# a deflection (first - second); the first is the seat travel, which the
+# design loop integrates, weights and measures. The closed loop keeps both
+# inputs (the floor w and a force v added to the feedback) and both outputs.
+_U_M = [4.2, 31.0, 15.5]
+_U_K = [220000.0, 150000.0, 75000.0]
+_U_C = [420.0, 780.0, 1100.0]
+
+
+def _occupant_u(seat):
+    """A three-mass occupant y[0..2] on the cushion of `seat` (14 kg)."""
+    coords = [(f"y[{i}]", _U_M[i]) for i in range(3)] + [(seat, 14.0)]
+    elements = [(_U_K[i], _U_C[i], f"y[{i}]", f"y[{i + 1}]") for i in range(2)]
+    elements.append((_U_K[2], _U_C[2], "y[2]", seat))
+    return coords, elements
+
+
+def _seat_u5():
+    coords, elements = _occupant_u("seat")
+    coords.append(("base", 22.0))
+    elements += [(22000.0, 350.0, "seat", "base"), (2400000.0, 3500.0, "base", "w")]
+    return {
+        "coords": coords,
+        "elements": elements,
+        "actuator": ("seat", "base"),
+        "outputs": [("seat", "base"), ("y[0]", "seat")],
+    }
+
+
+def _cab_u12():
+    coords, elements = _occupant_u("seat")
+    coords += [("cab", 620.0), ("engine", 780.0), ("load", 2500.0), ("chassis", 4200.0)]
+    coords += [("axle[0]", 520.0), ("axle[1]", 880.0), ("tyre[0]", 60.0), ("tyre[1]", 90.0)]
+    elements += [
+        (22000.0, 350.0, "seat", "cab"),
+        (350000.0, 5200.0, "cab", "chassis"),
+        (1200000.0, 6000.0, "engine", "chassis"),
+        (3000000.0, 9000.0, "load", "chassis"),
+    ]
+    for i, (ksus, csus, kty, cty, kroad, croad) in enumerate(
+        [(480000.0, 18000.0, 2200000.0, 1500.0, 8000000.0, 3000.0),
+         (900000.0, 26000.0, 4000000.0, 2500.0, 12000000.0, 4500.0)]
+    ):
+        elements += [
+            (ksus, csus, "chassis", f"axle[{i}]"),
+            (kty, cty, f"axle[{i}]", f"tyre[{i}]"),
+            (kroad, croad, f"tyre[{i}]", "w"),
+        ]
+    return {
+        "coords": coords,
+        "elements": elements,
+        "actuator": ("seat", "cab"),
+        "outputs": [("seat", "cab"), ("cab", "chassis")],
+    }
+
+
+UNSEEN = {
+    "U5 design loop seat 5 DoF": _seat_u5(),
+    "U12 design loop cab 12 DoF": _cab_u12(),
+}

@@ -162,6 +162,9 @@ def main():
     for dof in (2, 5, 9, 18):
         name = f"D{dof} design loop {dof} DoF"
         targets.append((f"D{dof} at least 200x faster than python-control", name, lambda r: r >= 200.0, "{:.0f}x"))
+    for name in ("U5 design loop seat 5 DoF", "U12 design loop cab 12 DoF"):
+        label = f"{name.split()[0]} at least 200x faster than python-control"
+        targets.append((label, name, lambda r: r >= 200.0, "{:.0f}x"))
     for label, key, test, shown in targets:
         ratio = ratios.get(key)
         if ratio is None:

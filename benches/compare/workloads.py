@@ -640,6 +640,48 @@ def family_design(model):
     return freqs, k_gain, step_metrics(y, ts, params.STEP_M, params.SETTLING_BAND)
 
 
+def family_design_two_outputs(model):
+    """family_design on a model with two outputs: the same modes, ZOH,
+    integrator of the travel (output 0) and DLQR; the closed loop
+    u = -K x_a + v keeps the inputs [w, v] and both outputs, and its step on
+    w is run as a two-input, two-output system; the metrics are the travel's.
+    """
+    travel_model = dict(model, travel=model["outputs"][0])
+    m, c, k, kw, cw, fu, _ = family_matrices(travel_model)
+    n = m.shape[0]
+    names = [name for name, _ in model["coords"]]
+
+    def deflection(first, second):
+        g = np.zeros(2 * n)
+        g[names.index(first)] += 1.0
+        g[names.index(second)] -= 1.0
+        return g
+
+    w2, _ = sla.eigh(k, m)
+    freqs = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
+    minv_k, minv_c = np.linalg.solve(m, k), np.linalg.solve(m, c)
+    minv_cw, minv_fu = np.linalg.solve(m, cw), np.linalg.solve(m, fu)
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
+    bw = np.vstack([-minv_cw, np.linalg.solve(m, c @ minv_cw - kw)])
+    bu = np.vstack([np.zeros((n, 1)), minv_fu])
+    cy = np.vstack([deflection(*pair) for pair in model["outputs"]])
+    ts = params.FAMILY_TS
+    sysd = control.c2d(control.ss(a, np.hstack([bw, bu]), cy, np.zeros((2, 2))), ts, method="zoh")
+    aa, ba = augment(sysd.A, sysd.B, cy[0:1], ts)
+    ca = np.hstack([cy, np.zeros((2, 1))])
+    q = params.FAMILY_Q_TRAVEL * ca[0:1].T @ ca[0:1]
+    q[-1, -1] += params.FAMILY_Q_INTEGRAL
+    k_gain, _, _ = control.dlqr(aa, ba[:, 1:2], q, params.FAMILY_R)
+    acl = aa - ba[:, 1:2] @ k_gain
+    cl = control.ss(acl, ba, ca, np.zeros((2, 2)), ts)
+    samples = params.FAMILY_STEP_SAMPLES
+    u = np.zeros((2, samples))
+    u[0] = params.STEP_M
+    resp = control.forced_response(cl, T=np.arange(samples) * ts, U=u)
+    y = np.asarray(resp.outputs)[0]
+    return freqs, k_gain, step_metrics(y, ts, params.STEP_M, params.SETTLING_BAND)
+
+
 def family_check(out):
     freqs, k_gain, metrics = out
     return {"undamped_hz": freqs.tolist(), "gain": np.asarray(k_gain).reshape(-1).tolist(), "step": metrics}
@@ -675,6 +717,8 @@ def main():
     results += f_entries()
     for name, model in params.FAMILY.items():
         results.append(run(name, lambda model=model: family_design(model), family_check))
+    for name, model in params.UNSEEN.items():
+        results.append(run(name, lambda model=model: family_design_two_outputs(model), family_check))
     results = [r for r in results if r is not None]
     versions = {
         "python": sys.version.split()[0],

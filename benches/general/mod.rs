@@ -270,3 +270,45 @@ pub fn family_step(closed: &StateSpace, states: bool) -> Result<Response> {
     };
     simulate::step(closed, &settings)
 }
+
+/// The design loop of [`design_loop`] on a model with two inputs `[w, u]`
+/// and two outputs (the seat travel first): the same modes, ZOH, integrator
+/// of the travel and DLQR, but the closed loop keeps both inputs (the floor
+/// `w` and a force `v` added to the feedback, `u = -K x_a + v`) and both
+/// outputs, so its step is that of a two-input, two-output system; the
+/// metrics are those of the travel.
+pub fn design_loop_two_outputs(model: &impl SecondOrderModel) -> Result<FamilyDesign> {
+    let modes = lumped::modal::undamped_of(model)?;
+    let aug = family_plant_two_outputs(model)?;
+    let gain = family_gain(&aug)?;
+    let closed = family_closed_loop_two_outputs(&aug, &gain)?;
+    let response = family_step(&closed, false)?;
+    let info = floor_step_info(&response)?;
+    Ok(FamilyDesign { modes, gain, info })
+}
+
+/// The proper realization of a two-output model (inputs `[w, u]`, outputs
+/// the travel and a second deflection) sampled by ZOH at 1 kHz, with one
+/// integrator of the travel (outputs `[travel, second, int(travel)]`).
+pub fn family_plant_two_outputs(model: &impl SecondOrderModel) -> Result<StateSpace> {
+    let plant = model
+        .proper()?
+        .select(&[0, 1], &[0, 1])?
+        .discretize(FAMILY_TS, Discretization::Zoh)?;
+    augment_integral(&plant, &[0])
+}
+
+/// The closed loop under `u = -K x_a + v`: inputs `[w, v]`, outputs the
+/// travel and the second deflection.
+pub fn family_closed_loop_two_outputs(aug: &StateSpace, gain: &DMatrix<f64>) -> Result<StateSpace> {
+    let bu = aug.b.columns(1, 1).into_owned();
+    let c = aug.c.rows(0, 2).into_owned();
+    let du = aug.d.view((0, 1), (2, 1)).into_owned();
+    StateSpace::new_discrete(
+        &aug.a - &bu * gain,
+        aug.b.clone(),
+        &c - &du * gain,
+        aug.d.rows(0, 2).into_owned(),
+        FAMILY_TS,
+    )
+}
