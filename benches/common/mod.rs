@@ -243,13 +243,14 @@ impl Default for MetricsAcc {
     }
 }
 
-/// A discrete system of the simulation sweep: `n` states, one input, one output.
+/// A discrete system of the simulation sweep: `n` states, one input and one
+/// output ([`sweep_system`]) or two of each ([`sweep_system_two`]).
 pub struct SweepSystem {
     /// State matrix, spectral radius below one.
     pub a: DMatrix<f64>,
-    /// Input column.
+    /// Input columns.
     pub b: DMatrix<f64>,
-    /// Output row.
+    /// Output rows.
     pub c: DMatrix<f64>,
 }
 
@@ -261,5 +262,17 @@ pub fn sweep_system(n: usize) -> SweepSystem {
     let a = DMatrix::from_fn(n, n, |_, _| rng.uniform() * scale);
     let b = DMatrix::from_fn(n, 1, |_, _| rng.uniform());
     let c = DMatrix::from_fn(1, n, |_, _| rng.uniform());
+    SweepSystem { a, b, c }
+}
+
+/// The system of the sweep at size `n` with two inputs and two outputs: the
+/// same `A` as [`sweep_system`], `B` (`n x 2`) and `C` (`2 x n`) uniform.
+/// The sweep steps its first input and records both outputs, the shape of
+/// the design loop's closed loops on the two-output models (`U5`, `U12`).
+pub fn sweep_system_two(n: usize) -> SweepSystem {
+    let SweepSystem { a, .. } = sweep_system(n);
+    let mut rng = Lcg::new(DARE_SEED + 2000 + n as u64);
+    let b = DMatrix::from_fn(n, 2, |_, _| rng.uniform());
+    let c = DMatrix::from_fn(2, n, |_, _| rng.uniform());
     SweepSystem { a, b, c }
 }

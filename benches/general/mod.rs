@@ -176,7 +176,7 @@ pub fn sweep_state_space(sys: &SweepSystem) -> Result<StateSpace> {
         sys.a.clone(),
         sys.b.clone(),
         sys.c.clone(),
-        DMatrix::zeros(1, 1),
+        DMatrix::zeros(sys.c.nrows(), sys.b.ncols()),
         1e-3,
     )
 }

@@ -359,6 +359,15 @@ fn a_step_equals_lsim_of_its_input_record() {
             assert_relative_eq!(r.states().clone(), want.states().clone(), epsilon = 1e-12);
             assert_eq!(r.input(), &u);
             assert_eq!(r.time(), want.time());
+            // the step keeps its record as one column until it is read: a
+            // copy taken before the first read still forms the same record
+            let outputs_only = simulate::step(&discrete, &settings.without_states()).unwrap();
+            let copy = outputs_only.clone();
+            assert_eq!(outputs_only.input(), &u);
+            assert_eq!(copy.input(), &u);
+            assert_eq!(copy, outputs_only);
+            assert_ne!(copy, r);
+            assert!(format!("{copy:?}").contains("input"));
             // and the response moves: the comparison is not vacuous
             assert!(r.states().column(50).amax() > 1e-3);
         }

@@ -19,22 +19,24 @@ use crate::Result;
 pub(super) const MAX_FIXED_ORDER: usize = 8;
 
 impl Recursion<'_> {
-    /// States and outputs at fixed size, or `None` above [`MAX_FIXED_ORDER`].
+    /// States and outputs at fixed size, or `None` above [`MAX_FIXED_ORDER`],
+    /// over `len` samples of `u` (its first column alone for a constant input).
     pub(super) fn run_small(
         &self,
         u: &DMatrix<f64>,
+        len: usize,
         kind: InputKind,
         x0: &DVector<f64>,
     ) -> Option<Result<(DMatrix<f64>, DMatrix<f64>)>> {
         Some(match self.a.nrows() {
-            1 => self.run_fixed::<1>(u, kind, x0),
-            2 => self.run_fixed::<2>(u, kind, x0),
-            3 => self.run_fixed::<3>(u, kind, x0),
-            4 => self.run_fixed::<4>(u, kind, x0),
-            5 => self.run_fixed::<5>(u, kind, x0),
-            6 => self.run_fixed::<6>(u, kind, x0),
-            7 => self.run_fixed::<7>(u, kind, x0),
-            MAX_FIXED_ORDER => self.run_fixed::<MAX_FIXED_ORDER>(u, kind, x0),
+            1 => self.run_fixed::<1>(u, len, kind, x0),
+            2 => self.run_fixed::<2>(u, len, kind, x0),
+            3 => self.run_fixed::<3>(u, len, kind, x0),
+            4 => self.run_fixed::<4>(u, len, kind, x0),
+            5 => self.run_fixed::<5>(u, len, kind, x0),
+            6 => self.run_fixed::<6>(u, len, kind, x0),
+            7 => self.run_fixed::<7>(u, len, kind, x0),
+            MAX_FIXED_ORDER => self.run_fixed::<MAX_FIXED_ORDER>(u, len, kind, x0),
             _ => return None,
         })
     }
@@ -47,10 +49,10 @@ impl Recursion<'_> {
     fn run_fixed<const N: usize>(
         &self,
         u: &DMatrix<f64>,
+        len: usize,
         kind: InputKind,
         x0: &DVector<f64>,
     ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
-        let len = u.ncols();
         let a: SMatrix<f64, N, N> = self.a.fixed_view::<N, N>(0, 0).into_owned();
         let b0 = fixed_columns::<N>(self.b0);
         let b1 = self.b1.map(fixed_columns::<N>);

@@ -61,6 +61,7 @@ pub use piecewise::{
     piecewise, piecewise_loop,
 };
 use recursion::{InputKind, Record, Recursion};
+use response::InputRecord;
 pub use response::Response;
 pub(crate) use sampling::Sampled;
 pub use step::{StepSettings, step};
@@ -203,7 +204,7 @@ fn lsim_recorded(
         });
     };
     let x0 = checked_start(sys, u, x0, record)?;
-    run_discrete(sys, ts, u.clone(), InputKind::Samples, &x0, record)
+    run_discrete(sys, ts, InputRecord::Samples(u.clone()), &x0, record)
 }
 
 /// The outputs of [`lsim`] without the states: the response's
@@ -251,8 +252,7 @@ pub fn lsim_outputs(
 fn run_discrete(
     sys: &StateSpace,
     ts: f64,
-    u: DMatrix<f64>,
-    kind: InputKind,
+    u: InputRecord,
     x0: &DVector<f64>,
     record: Record,
 ) -> Result<Response> {
@@ -264,7 +264,7 @@ fn run_discrete(
         d: &sys.d,
         h: ts,
     };
-    recursion.run(u, kind, x0, record).map(|r| r.named(sys))
+    recursion.run(u, x0, record).map(|r| r.named(sys))
 }
 
 /// Response of a continuous system to the input samples `u` (`m x N`, column
@@ -321,7 +321,7 @@ fn lsim_sampled(
     }
     check::sampling_time(h)?;
     let x0 = checked_start(sys, u, x0, record)?;
-    run_continuous(sys, h, hold, u.clone(), InputKind::Samples, &x0, record)
+    run_continuous(sys, h, hold, InputRecord::Samples(u.clone()), &x0, record)
 }
 
 /// The outputs of [`lsim_continuous`] without the states: the response's
@@ -366,8 +366,7 @@ fn run_continuous(
     sys: &StateSpace,
     h: f64,
     hold: InputHold,
-    u: DMatrix<f64>,
-    kind: InputKind,
+    u: InputRecord,
     x0: &DVector<f64>,
     record: Record,
 ) -> Result<Response> {
@@ -380,5 +379,5 @@ fn run_continuous(
         d: &sys.d,
         h,
     };
-    recursion.run(u, kind, x0, record).map(|r| r.named(sys))
+    recursion.run(u, x0, record).map(|r| r.named(sys))
 }

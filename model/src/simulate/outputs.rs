@@ -176,7 +176,8 @@ struct Stacked {
 }
 
 impl Recursion<'_> {
-    /// The outputs (`p x N`) of the record `u` from `x0`, and whether every
+    /// The outputs (`p x N`) of `N = len` samples of the record `u` (its
+    /// first column alone for a constant input) from `x0`, and whether every
     /// state the recursion would have recorded is finite.
     ///
     /// # Errors
@@ -186,10 +187,11 @@ impl Recursion<'_> {
     pub(super) fn outputs_only(
         &self,
         u: &DMatrix<f64>,
+        len: usize,
         kind: InputKind,
         x0: &DVector<f64>,
     ) -> Result<(DMatrix<f64>, bool)> {
-        let (n, m, p, len) = (self.a.nrows(), u.nrows(), self.c.nrows(), u.ncols());
+        let (n, m, p) = (self.a.nrows(), u.nrows(), self.c.nrows());
         let streams = match (kind, self.b1) {
             (InputKind::Constant, _) => 0,
             (InputKind::Samples, None) => 1,

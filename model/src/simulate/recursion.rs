@@ -19,6 +19,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::Response;
 use super::kernel::{Block, Blocked, LANES};
+use super::response::InputRecord;
 use crate::Result;
 
 /// A sampled recursion `x[k+1] = A x[k] + B0 u[k] + B1 u[k+1]`, `y[k] = C x[k] + D u[k]`.
@@ -56,8 +57,8 @@ pub(super) enum Record {
 }
 
 impl Recursion<'_> {
-    /// Runs the recursion over the record `u` (`m x N`, `N >= 1`) from `x0`;
-    /// the record moves into the response.
+    /// Runs the recursion over the record `input` (`m x N`, `N >= 1`) from
+    /// `x0`; the record moves into the response.
     ///
     /// # Errors
     ///
@@ -68,14 +69,22 @@ impl Recursion<'_> {
     /// as `Ok`, whether the states are recorded or not.
     pub(super) fn run(
         &self,
-        u: DMatrix<f64>,
-        kind: InputKind,
+        input: InputRecord,
         x0: &DVector<f64>,
         record: Record,
     ) -> Result<Response> {
+        let (u, len, kind) = input.parts();
         let (response, states_finite) = match record {
             Record::States => {
-                let response = self.produce(u, kind, x0)?;
+                let (states, outputs) = self.produce(u, len, kind, x0)?;
+                let time = self.time(len)?;
+                let response = Response {
+                    time,
+                    input,
+                    states,
+                    outputs,
+                    output_names: Vec::new(),
+                };
                 // Every product of the loop multiplies every entry of the
                 // state, zeros included, so a non-finite state makes every
                 // later one non-finite: the last state says for all of them.
@@ -86,12 +95,12 @@ impl Recursion<'_> {
                 (response, finite)
             }
             Record::OutputsOnly => {
-                let (outputs, finite) = self.outputs_only(&u, kind, x0)?;
-                let time = self.time(u.ncols())?;
+                let (outputs, finite) = self.outputs_only(u, len, kind, x0)?;
+                let time = self.time(len)?;
                 let states = DMatrix::zeros(self.a.nrows(), 0);
                 let response = Response {
                     time,
-                    input: u,
+                    input,
                     states,
                     outputs,
                     output_names: Vec::new(),
@@ -117,23 +126,22 @@ impl Recursion<'_> {
         })?))
     }
 
-    fn produce(&self, u: DMatrix<f64>, kind: InputKind, x0: &DVector<f64>) -> Result<Response> {
-        let (n, m, p, len) = (self.a.nrows(), u.nrows(), self.c.nrows(), u.ncols());
-        if let Some(small) = self.run_small(&u, kind, x0) {
-            let (states, outputs) = small?;
-            let time = self.time(len)?;
-            return Ok(Response {
-                time,
-                input: u,
-                states,
-                outputs,
-                output_names: Vec::new(),
-            });
+    /// The states and outputs of `len` samples of `u` (its first column
+    /// alone for a constant input) from `x0`.
+    fn produce(
+        &self,
+        u: &DMatrix<f64>,
+        len: usize,
+        kind: InputKind,
+        x0: &DVector<f64>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+        let (n, m, p) = (self.a.nrows(), u.nrows(), self.c.nrows());
+        if let Some(small) = self.run_small(u, len, kind, x0) {
+            return small;
         }
         // Filled in order as the loop produces them, never zeroed first.
         let x_data = super::response::reserved(n.saturating_mul(len))?;
         let y_data = super::response::reserved(p.saturating_mul(len))?;
-        let time = self.time(len)?;
         let per_sample = match (kind, self.b1) {
             (InputKind::Constant, _) => 0,
             (InputKind::Samples, None) => m,
@@ -171,13 +179,7 @@ impl Recursion<'_> {
         let Records { x_data, y_data, .. } = records;
         let states = DMatrix::from_vec(n, len, x_data);
         let outputs = DMatrix::from_vec(p, len, y_data);
-        Ok(Response {
-            time,
-            input: u,
-            states,
-            outputs,
-            output_names: Vec::new(),
-        })
+        Ok((states, outputs))
     }
 
     /// Entry `(i, j)` of the stacked matrix `[A B0 B1; C D 0]`.

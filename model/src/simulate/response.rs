@@ -1,5 +1,7 @@
 //! The result of a simulation.
 
+use std::sync::OnceLock;
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::state_space::names::position;
@@ -26,10 +28,10 @@ use crate::{Error, Result, check};
 /// assert!((r.time()[2] - 0.2).abs() < 1e-15);
 /// # Ok::<(), lumped_model::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct Response {
     pub(super) time: DVector<f64>,
-    pub(super) input: DMatrix<f64>,
+    pub(super) input: InputRecord,
     pub(super) states: DMatrix<f64>,
     pub(super) outputs: DMatrix<f64>,
     /// The simulated system's output names (set by the simulation entry points).
@@ -50,7 +52,7 @@ impl Response {
 
     /// The input, `m x N`.
     pub fn input(&self) -> &DMatrix<f64> {
-        &self.input
+        self.input.matrix()
     }
 
     /// The states `x[k]`, `n x N` (column `k` is the state at `t_k`, before input `u[k]` acts).
@@ -124,6 +126,86 @@ impl Response {
     /// Whether the response has no samples (never: every simulation has at least one).
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
+    }
+}
+
+impl PartialEq for Response {
+    fn eq(&self, other: &Self) -> bool {
+        self.time == other.time
+            && self.input() == other.input()
+            && self.states == other.states
+            && self.outputs == other.outputs
+            && self.output_names == other.output_names
+    }
+}
+
+impl std::fmt::Debug for Response {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Response")
+            .field("time", &self.time)
+            .field("input", self.input())
+            .field("states", &self.states)
+            .field("outputs", &self.outputs)
+            .field("output_names", &self.output_names)
+            .finish()
+    }
+}
+
+/// The input record of a response.
+///
+/// A step's record is one column repeated over every sample: it is kept as
+/// that column and formed only if [`Response::input`] asks for it, so that a
+/// step writes only the records it computes. A response is written once to
+/// memory the allocator has usually just handed back to the system, and
+/// every byte of it then costs a page fault as well as a store (measured on
+/// the design loop's two-input steps at 1 kHz over 10 s: 160 kB of input
+/// record, a third of an outputs-only step's time).
+#[derive(Clone)]
+pub(super) enum InputRecord {
+    /// The record as given, `m x N`.
+    Samples(DMatrix<f64>),
+    /// `len` copies of `column` (`m x 1`), formed on first use.
+    Constant {
+        column: DMatrix<f64>,
+        len: usize,
+        formed: OnceLock<DMatrix<f64>>,
+    },
+}
+
+impl InputRecord {
+    /// A record of `len` samples equal to `column` (`m x 1`).
+    pub(super) fn constant(column: DMatrix<f64>, len: usize) -> Self {
+        Self::Constant {
+            column,
+            len,
+            formed: OnceLock::new(),
+        }
+    }
+
+    /// The matrix the loops read (the column alone for a constant record),
+    /// the number of samples and whether they vary.
+    pub(super) fn parts(&self) -> (&DMatrix<f64>, usize, super::InputKind) {
+        match self {
+            Self::Samples(u) => (u, u.ncols(), super::InputKind::Samples),
+            Self::Constant { column, len, .. } => (column, *len, super::InputKind::Constant),
+        }
+    }
+
+    /// The whole record, `m x N`.
+    fn matrix(&self) -> &DMatrix<f64> {
+        match self {
+            Self::Samples(u) => u,
+            Self::Constant {
+                column,
+                len,
+                formed,
+            } => formed.get_or_init(|| {
+                // Within the response budget checked before the run.
+                let m = column.nrows();
+                let data = (0..len * m).map(|i| column[i % m]).collect();
+                DMatrix::from_vec(m, *len, data)
+            }),
+        }
     }
 }
 

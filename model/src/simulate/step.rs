@@ -3,7 +3,8 @@
 use nalgebra::DVector;
 
 use super::{
-    InputHold, InputKind, Record, Response, recorded_states, response, run_continuous, run_discrete,
+    InputHold, InputRecord, Record, Response, recorded_states, response, run_continuous,
+    run_discrete,
 };
 use crate::{Error, Result, StateSpace, check};
 
@@ -152,27 +153,15 @@ pub fn step(sys: &StateSpace, settings: &StepSettings) -> Result<Response> {
     // finite and `h` a valid step, so the record needs no further check; it
     // is built once and moves into the response.
     let (input, amplitude) = (settings.input, settings.amplitude);
-    let m = sys.n_inputs();
-    let u = if m == 1 {
-        // the common case, written once rather than zeroed and filled
-        nalgebra::DMatrix::from_vec(1, samples, response::filled(samples, |_| amplitude)?)
-    } else {
-        let mut u = response::zeroed(m, samples)?;
-        u.row_mut(input).fill(amplitude);
-        u
-    };
+    // The record is one column at every sample: kept as that column, and
+    // formed only if the caller reads the response's input.
+    let mut column = nalgebra::DMatrix::zeros(sys.n_inputs(), 1);
+    column[input] = amplitude;
+    let u = InputRecord::constant(column, samples);
     let x0 = DVector::zeros(sys.n_states());
     match sys.ts {
-        Some(ts) => run_discrete(sys, ts, u, InputKind::Constant, &x0, settings.record),
-        None => run_continuous(
-            sys,
-            h,
-            InputHold::Zoh,
-            u,
-            InputKind::Constant,
-            &x0,
-            settings.record,
-        ),
+        Some(ts) => run_discrete(sys, ts, u, &x0, settings.record),
+        None => run_continuous(sys, h, InputHold::Zoh, u, &x0, settings.record),
     }
 }
 
