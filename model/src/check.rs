@@ -28,7 +28,11 @@ pub(crate) fn all_finite_values(values: &[f64]) -> bool {
 
 /// Fails with [`Error::NonFinite`] at the first NaN or infinity of `m`.
 pub(crate) fn finite(what: &'static str, m: &DMatrix<f64>) -> Result<()> {
-    // One pass over the column-major storage; the position is only worked out on failure.
+    // One vectorized pass over the column-major storage; the position is
+    // only worked out on failure.
+    if all_finite_values(m.as_slice()) {
+        return Ok(());
+    }
     match m.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(index) => Err(Error::NonFinite {

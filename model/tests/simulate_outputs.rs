@@ -485,3 +485,35 @@ fn a_nan_input_at_one_sample_is_refused() {
         );
     }
 }
+
+#[test]
+fn stiff_graded_steps_agree_with_the_full_step() {
+    // 1 kHz sampling of modes from about 0.2 Hz to 160 Hz, with decays
+    // per sample from 1e-4 to 0.8 (stiff) and gains spread over six decades
+    // (graded), over the design loop's 10 s: the boundary states and the
+    // matrix product of the outputs (`step_outputs.rs`) against the recursion
+    for (modes, m, p) in [(6, 1, 1), (12, 2, 2), (19, 1, 1), (25, 2, 3)] {
+        let blocks: Vec<DMatrix<f64>> = (0..modes)
+            .map(|k| {
+                let f = k as f64 / (modes - 1) as f64;
+                let radius = 1.0 - 1e-4 * 10f64.powf(3.3 * f);
+                rotation(1e-3 * 10f64.powf(3.0 * f), radius)
+            })
+            .collect();
+        let mut sys = mixed(block_diagonal(&blocks), m, p);
+        let n = sys.n_states();
+        let scale = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                10f64.powf(6.0 * i as f64 / n as f64 - 3.0)
+            } else {
+                0.0
+            }
+        });
+        let inverse = scale.clone().try_inverse().unwrap();
+        sys.a = &scale * &sys.a * &inverse;
+        sys.b = &scale * &sys.b;
+        sys.c = &sys.c * &inverse;
+        let gap = step_gap(&sys, &StepSettings::new(m - 1, 10.0).with_amplitude(0.01));
+        assert!(gap < 1e-12, "{n} states: relative gap {gap:e}");
+    }
+}

@@ -52,6 +52,7 @@ mod recursion;
 mod response;
 mod sampling;
 mod step;
+mod step_outputs;
 
 use nalgebra::{DMatrix, DVector};
 

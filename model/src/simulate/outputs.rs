@@ -216,6 +216,13 @@ impl Recursion<'_> {
         } else {
             (None, None)
         };
+        if let (Some(f), Some(d)) = (forcing.as_ref(), direct.as_ref()) {
+            // A constant input: the boundary states, then every output in
+            // one matrix product (`step_outputs.rs`), when it applies.
+            if let Some(done) = self.constant_outputs(len, f, d, x0) {
+                return done;
+            }
+        }
         let mut s = sizes.block();
         let stacked = loop {
             match self.stacked(sizes, s, forcing.as_ref(), direct.as_ref()) {
@@ -262,7 +269,7 @@ impl Recursion<'_> {
     }
 
     /// Whether `x[N-1]`, reached by plain steps from `x = x[k0]`, is finite.
-    fn last_state(
+    pub(super) fn last_state(
         &self,
         x: &[f64],
         u: &[f64],

@@ -157,9 +157,10 @@ impl std::fmt::Debug for Response {
 /// that column and formed only if [`Response::input`] asks for it, so that a
 /// step writes only the records it computes. A response is written once to
 /// memory the allocator has usually just handed back to the system, and
-/// every byte of it then costs a page fault as well as a store (measured on
-/// the design loop's two-input steps at 1 kHz over 10 s: 160 kB of input
-/// record, a third of an outputs-only step's time).
+/// every byte of it then costs a page fault as well as a store (on the
+/// two-input, two-output systems of the sweep, 10,001 samples without the
+/// states, forming the record took the step from 5.0 to 26 ns a sample at 5
+/// states and from 8.8 to 10.5 at 11).
 #[derive(Clone)]
 pub(super) enum InputRecord {
     /// The record as given, `m x N`.
