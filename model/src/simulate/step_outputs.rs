@@ -42,8 +42,10 @@ const MIN_BLOCK: usize = 8;
 const MAX_BLOCK: usize = 1024;
 
 /// Relative cost of a multiply-add of a matrix-matrix product against one
-/// of the sequential matrix-vector products (measured about a third on the
-/// design loop's closed loops, 11 to 37 states).
+/// of the sequential matrix-vector products: an estimate (the products run
+/// several multiply-adds a cycle, the boundary steps wait on each other);
+/// the total cost is flat within a factor of two of the best block, so the
+/// choice is not sensitive to it.
 const PRODUCT_WEIGHT: f64 = 0.35;
 
 /// The block size of least estimated cost for `n` states, `p` outputs and
