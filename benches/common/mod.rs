@@ -263,3 +263,15 @@ pub fn sweep_system(n: usize) -> SweepSystem {
     let c = DMatrix::from_fn(1, n, |_, _| rng.uniform());
     SweepSystem { a, b, c }
 }
+
+/// O7 (`models::Cab7`): road class C at this speed (m/s), one wheel.
+pub const O7_SPEED: f64 = 15.0;
+/// O7: bounds of the seat stiffness `ks` (N/m), seat damping `cs` (N s/m)
+/// and cab-mount stiffness `kcab` (N/m), varied in this order.
+pub const O7_BOUNDS: [(&str, f64, f64); 3] = [
+    ("ks", 5.0e3, 2.0e5),
+    ("cs", 50.0, 1.0e4),
+    ("kcab", 2.0e4, 1.0e6),
+];
+/// O7: the limit of the r.m.s. seat travel (m).
+pub const O7_TRAVEL_LIMIT: f64 = 0.005;

@@ -123,3 +123,35 @@ lumped::model! {
         outputs { travel: sa - cab }
     }
 }
+
+lumped::model! {
+    /// O7: an occupant (pelvis, torso, head) on a seat in a cab on mounts
+    /// on a frame on a suspended wheel (7 DoF), the wheel on the road `w`.
+    /// Kept in step with `O7` in `benches/compare/params.py`.
+    pub struct Cab7 {
+        params {
+            mh: 5.3, mt: 30.0, mp: 35.0, ms: 15.0, mc: 300.0, mf: 600.0, mw: 60.0,
+            kh: 310_000.0, ch: 400.0, kt: 120_000.0, ct: 700.0, kp: 90_000.0, cp: 1_200.0,
+            ks: 25_000.0, cs: 500.0, kcab: 150_000.0, ccab: 2_000.0,
+            ksus: 60_000.0, csus: 4_000.0, ktyre: 200_000.0, ctyre: 100.0,
+        }
+        dofs {
+            head: mass(mh), torso: mass(mt), pelvis: mass(mp), seat: mass(ms),
+            cab: mass(mc), frame: mass(mf), wheel: mass(mw),
+        }
+        inputs { w: displacement }
+        elements {
+            spring_damper(kh, ch) between head, torso;
+            spring_damper(kt, ct) between torso, pelvis;
+            spring_damper(kp, cp) between pelvis, seat;
+            spring_damper(ks, cs) between seat, cab;
+            spring_damper(kcab, ccab) between cab, frame;
+            spring_damper(ksus, csus) between frame, wheel;
+            spring_damper(ktyre, ctyre) between wheel, w;
+        }
+        outputs {
+            head_acc: acc(head),
+            seat_travel: seat - cab,
+        }
+    }
+}

@@ -114,6 +114,7 @@ fn main() {
     entries.extend(frequency_entries());
     entries.extend(baseline_entries());
     entries.extend(seat_entries());
+    entries.extend(cab_entries());
     entries.extend(comfort_entries());
     let results: Vec<String> = entries.iter().map(entry_json).collect();
     let versions = json::object(&[
@@ -169,6 +170,42 @@ fn seat_entries() -> Vec<Entry> {
                     ]),
                 ),
                 ("seat_aw", json::num(o.objective())),
+            ])
+        },
+    )
+    .into_iter()
+    .collect()
+}
+
+/// O7: an unseen design optimisation, the 7-DoF cab of
+/// `common::models::Cab7` (seat stiffness and damping, cab-mount
+/// stiffness; the seat travel limited) on a class-C road, by
+/// `lumped::design` (its quadrature rule chosen inside the timing).
+fn cab_entries() -> Vec<Entry> {
+    use common::models::Cab7;
+    use lumped::comfort::Weighting;
+    use lumped::design::{Problem, RideRms};
+    use lumped::road::{Iso8608, RoadInput};
+    let road = RoadInput::iso8608(Iso8608::C, common::O7_SPEED).wheel_at("w", 0.0);
+    run(
+        "O7 design optimisation 7 DoF",
+        || {
+            let mut problem = Problem::new(Cab7::DEFAULT);
+            for (name, lower, upper) in common::O7_BOUNDS {
+                problem = problem.vary(name, lower, upper);
+            }
+            problem
+                .minimise(RideRms::new(&road, "head_acc").weighted(Weighting::Wk))
+                .subject_to(RideRms::new(&road, "seat_travel").at_most(common::O7_TRAVEL_LIMIT))
+                .solve()
+        },
+        |o| {
+            let values = common::O7_BOUNDS.map(|(name, _, _)| o.value(name).unwrap_or(f64::NAN));
+            let travel = o.constraints().first().map_or(f64::NAN, |c| c.value);
+            json::object(&[
+                ("o7_opt", json::nums(values)),
+                ("o7_aw", json::num(o.objective())),
+                ("o7_travel", json::num(travel)),
             ])
         },
     )

@@ -120,3 +120,26 @@ FAMILY = {
     "D9 design loop 9 DoF": _seat9(),
     "D18 design loop 18 DoF": _seat18(),
 }
+
+# O7 (benches/common/models.rs Cab7, benches/common/mod.rs O7_*): an occupant
+# (head, torso, pelvis) on a seat in a cab on mounts on a frame on a wheel
+# (7 DoF), class-C road at O7_SPEED m/s under the wheel; vary ks, cs, kcab
+# within O7_BOUNDS, minimise the Wk-weighted head a_w subject to r.m.s. seat
+# travel <= O7_TRAVEL_LIMIT. Masses in coordinate order; elements (k, c,
+# first, second), a port a coordinate index or "w"; the varied elements last.
+O7_MASSES = [5.3, 30.0, 35.0, 15.0, 300.0, 600.0, 60.0]
+O7_ELEMENTS = [
+    (310000.0, 400.0, 0, 1),
+    (120000.0, 700.0, 1, 2),
+    (90000.0, 1200.0, 2, 3),
+    (0.0, 2000.0, 4, 5),  # cab mount damping (its stiffness kcab varied)
+    (60000.0, 4000.0, 5, 6),
+    (200000.0, 100.0, 6, "w"),
+]
+O7_START = {"ks": 25000.0, "cs": 500.0, "kcab": 150000.0}
+O7_SEAT = (3, 4)  # seat - cab: the seat's elements and the travel
+O7_MOUNT = (4, 5)  # cab - frame
+O7_SPEED = 15.0
+O7_BOUNDS = [(5.0e3, 2.0e5), (50.0, 1.0e4), (2.0e4, 1.0e6)]
+O7_TRAVEL_LIMIT = 0.005
+O7_RULE_LEVEL = 2  # the level lumped's SpectralRule::for_ride picks at the start

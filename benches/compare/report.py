@@ -33,6 +33,11 @@ TOLERANCES = {
     # the adaptive ride_rms, the Python side integrates on a fixed finer rule
     "seat_opt": (1e-6, 0.0),
     "seat_aw": (1e-6, 0.0),
+    # O7: as W6, both sides on the same rule level; the travel constraint is
+    # active, so its value is the limit within either solver's feasibility
+    "o7_opt": (1e-6, 0.0),
+    "o7_aw": (1e-6, 0.0),
+    "o7_travel": (1e-6, 0.0),
     # C1: both sides integrate the same PSD to better than 1e-8
     "ride_rms": (1e-6, 0.0),
     # C2: scipy's bilinear transform warps 31 Hz by (pi f/fs)^2/3 = 3e-3 at 1 kHz;

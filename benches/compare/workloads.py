@@ -426,6 +426,127 @@ def w6_check(out):
     seat, aw = out
     return {"seat_opt": [float(v) for v in seat], "seat_aw": float(aw)}
 
+# ---------------------------------------------------------------- O7
+# Design optimisation of a 7-DoF cab (benches/common/models.rs Cab7) as a user
+# would write it in numpy/scipy: assemble M, C, K from the element list, the
+# varied seat (ks, cs) and mount (kcab) added per design; the r.m.s. on
+# lumped's SpectralRule nodes (level O7_RULE_LEVEL, one wheel: no delay
+# panels) with exact adjoint gradients; SLSQP in ln p with the travel limit.
+
+
+def o7_nodes(level):
+    """Frequencies (Hz) and weights of lumped's SpectralRule at `level`, one wheel."""
+    band, low, high = (1e-4, 1e3), 0.1, 40.0
+    scale = 0.5**level
+    steps = (4.0 * scale, 0.64 * scale, 4.0 * scale)
+    f, w = [], []
+    a = band[0]
+    while a < band[1]:
+        if a < low:
+            b = min(a * np.exp(steps[0]), low)
+        elif a < high:
+            b = min(a + a * np.expm1(steps[1]), high)
+        else:
+            b = min(a * np.exp(steps[2]), band[1])
+        mid, half = (a + b) / 2, (b - a) / 2
+        for x, wq in zip(GL_X, GL_W):
+            f += [mid - half * x, mid + half * x]
+            w += [wq * half, wq * half]
+        a = b
+    return np.array(f), np.array(w)
+
+
+def o7_problem():
+    n = len(params.O7_MASSES)
+    m, c, k = np.diag(params.O7_MASSES), np.zeros((n, n)), np.zeros((n, n))
+    kw, cw = np.zeros(n), np.zeros(n)
+    for kv, cv, a, b in params.O7_ELEMENTS:
+        if b == "w":
+            k[a, a] += kv
+            c[a, a] += cv
+            kw[a] -= kv
+            cw[a] -= cv
+            continue
+        for mat, v in ((k, kv), (c, cv)):
+            mat[a, a] += v
+            mat[b, b] += v
+            mat[a, b] -= v
+            mat[b, a] -= v
+    f, wq = o7_nodes(params.O7_RULE_LEVEL)
+    omega = 2 * np.pi * f
+    g = SEAT_GD_C * (f / (params.O7_SPEED * 0.1)) ** -2 / params.O7_SPEED
+    seat, mount = np.zeros(n), np.zeros(n)
+    seat[list(params.O7_SEAT)] = 1.0, -1.0
+    mount[list(params.O7_MOUNT)] = 1.0, -1.0
+    z0 = k[None] - omega[:, None, None] ** 2 * m[None] + 1j * omega[:, None, None] * c[None]
+    b = -(kw[None, :] + 1j * omega[:, None] * cw[None, :])
+    r_head = np.zeros((len(f), n), dtype=complex)
+    r_head[:, 0] = -(omega**2)
+    r_travel = np.broadcast_to(seat.astype(complex), (len(f), n))
+    return {
+        "omega": omega, "z0": z0, "b": b, "seat": seat, "mount": mount,
+        "rows": (r_head, r_travel), "w": (wq * g * wk_squared(f), wq * g),
+    }
+
+
+def o7_values(x, pr):
+    """a_w, travel and their gradients in (ln ks, ln cs, ln kcab), adjoint per node."""
+    p = np.exp(x)
+    om, gs, gm = pr["omega"], pr["seat"], pr["mount"]
+    ss, mm = np.outer(gs, gs), np.outer(gm, gm)
+    z = pr["z0"] + (p[0] + 1j * om[:, None, None] * p[1]) * ss[None] + p[2] * mm[None]
+    rhs = np.stack([pr["b"], *pr["rows"]], axis=2)
+    sol = np.linalg.solve(z, rhs)
+    xs = sol[:, :, 0]
+    sx, mx = xs @ gs, xs @ gm
+    out = []
+    for i, (r, w) in enumerate(zip(pr["rows"], pr["w"])):
+        psi = sol[:, :, 1 + i]
+        h = np.einsum("ij,ij->i", r, xs)
+        sp, mp = psi @ gs, psi @ gm
+        dh = (-sp * sx, -1j * om * sp * sx, -mp * mx)
+        rms = np.sqrt(np.sum(w * np.abs(h) ** 2))
+        dj = np.array([np.sum(w * 2 * np.real(np.conj(h) * d)) for d in dh])
+        out.append((rms, p * dj / (2 * rms)))
+    return out
+
+
+def o7(pr):
+    import scipy.optimize as so
+
+    x0 = np.log([params.O7_START[k] for k in ("ks", "cs", "kcab")])
+    a0 = o7_values(x0, pr)[0][0]
+    cache = {}
+
+    def at(x):
+        key = tuple(x)
+        if key not in cache:
+            cache.clear()
+            cache[key] = o7_values(x, pr)
+        return cache[key]
+
+    res = so.minimize(
+        lambda x: at(x)[0][0] / a0,
+        x0,
+        jac=lambda x: at(x)[0][1] / a0,
+        method="SLSQP",
+        bounds=[(np.log(lo), np.log(hi)) for lo, hi in params.O7_BOUNDS],
+        constraints=[{
+            "type": "ineq",
+            "fun": lambda x: 1.0 - at(x)[1][0] / params.O7_TRAVEL_LIMIT,
+            "jac": lambda x: -at(x)[1][1] / params.O7_TRAVEL_LIMIT,
+        }],
+        options={"ftol": 1e-14, "maxiter": 200},
+    )
+    v = at(res.x)
+    return np.exp(res.x), v[0][0], v[1][0]
+
+
+def o7_check(out):
+    p, aw, travel = out
+    return {"o7_opt": [float(v) for v in p], "o7_aw": float(aw), "o7_travel": float(travel)}
+
+
 # ---------------------------------------------------------------- comfort
 # C1: ride r.m.s. of the 9-DoF crew's head, Wk weighted, class-C road at
 # 10 m/s, wheels a1 (front) and a2 0.5 s behind: the PSD
@@ -671,6 +792,8 @@ def main():
     results.append(run("W5 paper pipeline", w5, w5_check))
     seat = seat_problem()
     results.append(run("W6 seat optimisation", lambda: w6(seat), w6_check))
+    cab = o7_problem()
+    results.append(run("O7 design optimisation 7 DoF", lambda: o7(cab), o7_check))
     results.extend(comfort_results())
     results += f_entries()
     for name, model in params.FAMILY.items():

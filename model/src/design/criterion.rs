@@ -3,7 +3,7 @@
 
 use crate::comfort::Weighting;
 use crate::road::RoadInput;
-use crate::sensitivity::{SpectralOutput, SpectralRule, spectral_gradients};
+use crate::sensitivity::{LowRankSpectral, SpectralOutput, SpectralRule, spectral_gradients};
 use crate::{Error, Result, SecondOrderModel};
 
 /// A criterion's value at one design and its gradient with respect to the
@@ -282,6 +282,18 @@ pub(crate) fn ride_values<M: SecondOrderModel + ?Sized>(
     outputs: &[(&str, Option<&[f64]>)],
     parameters: &[&str],
 ) -> Result<Vec<Evaluation>> {
+    ride_values_by(model, rule, outputs, parameters, None)
+}
+
+/// [`ride_values`], by the updates of `low_rank` when given (its bases
+/// built on the first call, for this rule, outputs and parameters).
+pub(crate) fn ride_values_by<M: SecondOrderModel + ?Sized>(
+    model: &M,
+    rule: &SpectralRule,
+    outputs: &[(&str, Option<&[f64]>)],
+    parameters: &[&str],
+    low_rank: Option<&mut LowRankSpectral>,
+) -> Result<Vec<Evaluation>> {
     let spectral: Vec<SpectralOutput<'_>> = outputs
         .iter()
         .map(|(name, weights)| SpectralOutput {
@@ -289,7 +301,10 @@ pub(crate) fn ride_values<M: SecondOrderModel + ?Sized>(
             weights: *weights,
         })
         .collect();
-    let all = spectral_gradients(model, &spectral, rule.nodes(), parameters)?;
+    let all = match low_rank {
+        Some(l) => l.evaluate(model, &spectral, rule.nodes(), parameters)?,
+        None => spectral_gradients(model, &spectral, rule.nodes(), parameters)?,
+    };
     all.iter()
         .zip(outputs)
         .map(|(j, (name, _))| {

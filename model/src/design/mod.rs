@@ -108,10 +108,11 @@ pub use criterion::{Criterion, Evaluation, RIDE_TOLERANCE, RideRms};
 pub use peak::{PEAK_STEP, PeakOutput};
 pub use static_load::{STANDARD_GRAVITY, StaticDeflection};
 
+use crate::sensitivity::LowRankSpectral;
 use crate::sensitivity::SpectralRule;
 use crate::state_space::names::position;
 use crate::{Error, Result, SecondOrderModel};
-use criterion::ride_values;
+use criterion::ride_values_by;
 
 /// Default KKT tolerance of [`Problem::solve`] (scaled problem).
 ///
@@ -658,7 +659,7 @@ impl<M: SecondOrderModel + Clone + 'static> Problem<M> {
             }
             x.clone_from(&s.point.x);
             let model = engine.model_at(&x)?;
-            let (difference, refined) = engine.verify(&model)?;
+            let (difference, refined) = engine.verify(&x, &model)?;
             if refined && solves < 4 {
                 continue;
             }
@@ -688,7 +689,13 @@ struct RideGroup {
     members: Vec<usize>,
     rule: SpectralRule,
     weights: Vec<Option<Vec<f64>>>,
+    /// The rule's per-node solutions at a base design, updated at the
+    /// others (the varied parameters touch few coordinates).
+    low_rank: LowRankSpectral,
 }
+
+/// How many evaluated points an [`Engine`] remembers.
+const REMEMBERED: usize = 4;
 
 /// The evaluations of a problem.
 struct Engine<M: SecondOrderModel> {
@@ -698,6 +705,10 @@ struct Engine<M: SecondOrderModel> {
     groups: Vec<RideGroup>,
     /// The bounds as given.
     bounds: Vec<(f64, f64)>,
+    /// The last points evaluated and their values (at most
+    /// [`REMEMBERED`]): the SQP's start, the optimum's check and the
+    /// infeasibility search ask for them again.
+    last: Vec<(Vec<f64>, Vec<Evaluation>)>,
 }
 
 impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
@@ -740,6 +751,7 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
                 members,
                 rule,
                 weights,
+                low_rank: LowRankSpectral::new(),
             });
         }
         for (i, c) in criteria.iter_mut().enumerate() {
@@ -753,6 +765,7 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
             criteria,
             groups,
             bounds: Vec::new(),
+            last: Vec::new(),
         })
     }
 
@@ -766,25 +779,34 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
 
     /// Every criterion's value and gradient by `p` at `x = ln p`.
     fn values(&mut self, x: &[f64]) -> Result<Vec<Evaluation>> {
+        if let Some((_, v)) = self.last.iter().find(|(at, _)| at.as_slice() == x) {
+            return Ok(v.clone());
+        }
         let model = self.model_at(x)?;
-        self.values_of(&model)
+        let v = self.values_of(&model)?;
+        if self.last.len() == REMEMBERED {
+            self.last.remove(0);
+        }
+        self.last.push((x.to_vec(), v.clone()));
+        Ok(v)
     }
 
     fn values_of(&mut self, model: &M) -> Result<Vec<Evaluation>> {
         let refs: Vec<&str> = self.names.iter().map(String::as_str).collect();
         let mut out: Vec<Option<Evaluation>> = vec![None; self.criteria.len()];
-        for g in &self.groups {
+        let criteria = &self.criteria;
+        for g in &mut self.groups {
             let outputs: Vec<(&str, Option<&[f64]>)> = g
                 .members
                 .iter()
                 .zip(&g.weights)
                 .filter_map(|(&k, w)| {
-                    self.criteria[k]
+                    criteria[k]
                         .as_ride_rms()
                         .map(|o| (o.output(), w.as_deref()))
                 })
                 .collect();
-            let v = ride_values(model, &g.rule, &outputs, &refs)?;
+            let v = ride_values_by(model, &g.rule, &outputs, &refs, Some(&mut g.low_rank))?;
             for (&k, e) in g.members.iter().zip(v) {
                 out[k] = Some(e);
             }
@@ -831,27 +853,18 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
     /// The largest relative difference of a criterion against its
     /// reference at `model` (`(criterion, difference)`), and whether a rule
     /// was refined.
-    fn verify(&mut self, model: &M) -> Result<((usize, f64), bool)> {
+    fn verify(&mut self, x: &[f64], model: &M) -> Result<((usize, f64), bool)> {
         let mut worst = (0, 0.0);
         let mut refined = false;
+        // the rule's values at the optimum: the last evaluation's
+        let values = self.values(x)?;
         for g in &mut self.groups {
             let mut refine = false;
-            // the rule's values of the whole group on one factorization per node
-            let outputs: Vec<(&str, Option<&[f64]>)> = g
-                .members
-                .iter()
-                .zip(&g.weights)
-                .filter_map(|(&k, w)| {
-                    self.criteria[k]
-                        .as_ride_rms()
-                        .map(|o| (o.output(), w.as_deref()))
-                })
-                .collect();
-            let values = ride_values(model, &g.rule, &outputs, &[])?;
-            for (&k, v) in g.members.iter().zip(&values) {
+            for &k in &g.members {
                 let Some(r) = self.criteria[k].as_ride_rms() else {
                     continue;
                 };
+                let v = &values[k];
                 let exact =
                     crate::comfort::ride_rms(model, g.rule.road(), r.output(), r.weighting())?;
                 let e = (v.value / exact - 1.0).abs();
@@ -877,6 +890,7 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
                             .and_then(|r| rule.weights(r.weighting()))
                     })
                     .collect();
+                g.low_rank = LowRankSpectral::new();
                 refined = true;
             }
         }
@@ -890,6 +904,9 @@ impl<M: SecondOrderModel + Clone + 'static> Engine<M> {
                 worst = (k, e);
             }
             refined |= r;
+        }
+        if refined {
+            self.last.clear();
         }
         Ok((worst, refined))
     }

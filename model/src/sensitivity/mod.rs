@@ -30,6 +30,8 @@ mod spectral;
 
 pub use modal::{ModeSensitivity, REPEATED_TOLERANCE, modes, modes_of};
 pub use quadrature::{MAX_LEVEL, SpectralRule};
+#[doc(hidden)]
+pub use spectral::{LowRankCounts, LowRankSpectral};
 pub use spectral::{
     SpectralGradient, SpectralNode, SpectralOutput, spectral_gradient, spectral_gradients,
 };

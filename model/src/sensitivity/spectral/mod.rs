@@ -3,6 +3,7 @@
 //! frequency and output.
 
 mod kernel;
+mod low_rank;
 
 use nalgebra::{Complex, DVector};
 
@@ -10,6 +11,7 @@ use crate::second_order::checked::CheckedModel;
 use crate::state_space::names::position;
 use crate::{Error, Result, SecondOrderModel};
 use kernel::{FlatModel, SparseDerivative, Workspace};
+pub use low_rank::{LowRankCounts, LowRankSpectral};
 
 /// One node of a spectral objective: the frequency `omega` (rad/s), its
 /// non-negative weight (quadrature weight times input spectrum times any
@@ -207,14 +209,45 @@ pub fn spectral_gradients<S: SecondOrderModel + ?Sized>(
     let n_inputs = checked.kw.ncols() + checked.fu.ncols();
     let flat = FlatModel::new(&checked, &rows);
     let mut work = Workspace::new(&flat, parameters.len());
-    let n_p = parameters.len();
-    let mut values = vec![0.0; outputs.len()];
-    let mut gradients = vec![0.0; outputs.len() * n_p];
+    let mut sums = Sums::new(outputs.len(), parameters.len());
     for (k, node) in nodes.iter().enumerate() {
         check_node(k, node, n_inputs)?;
         if !work.node(&flat, &derivatives, node.omega, node.inputs.as_slice()) {
             return Err(singular(k, node.omega));
         }
+        sums.add(k, node, outputs, &work.h, &work.dh)?;
+    }
+    sums.finish(outputs, parameters)
+}
+
+/// The running sums `J_o = sum_k weight_k w_ok |H_ok|^2` and their
+/// gradients, checked for overflow as they grow and at the end.
+struct Sums {
+    n_p: usize,
+    values: Vec<f64>,
+    gradients: Vec<f64>,
+}
+
+impl Sums {
+    fn new(n_outputs: usize, n_parameters: usize) -> Self {
+        Self {
+            n_p: n_parameters,
+            values: vec![0.0; n_outputs],
+            gradients: vec![0.0; n_outputs * n_parameters],
+        }
+    }
+
+    /// Adds node `k`'s responses `h[o]` and their derivatives
+    /// `dh[o * n_p + p]`.
+    fn add(
+        &mut self,
+        k: usize,
+        node: &SpectralNode,
+        outputs: &[SpectralOutput<'_>],
+        h: &[Complex<f64>],
+        dh: &[Complex<f64>],
+    ) -> Result<()> {
+        let n_p = self.n_p;
         for (o, out) in outputs.iter().enumerate() {
             let weight = node.weight * out.weights.map_or(1.0, |w| w[k]);
             if !weight.is_finite() {
@@ -228,37 +261,47 @@ pub fn spectral_gradients<S: SecondOrderModel + ?Sized>(
                     ),
                 });
             }
-            let h = work.h[o];
-            values[o] += weight * h.norm_sqr();
-            for (g, dh) in gradients[o * n_p..(o + 1) * n_p]
+            let h = h[o];
+            self.values[o] += weight * h.norm_sqr();
+            for (g, dh) in self.gradients[o * n_p..(o + 1) * n_p]
                 .iter_mut()
-                .zip(&work.dh[o * n_p..(o + 1) * n_p])
+                .zip(&dh[o * n_p..(o + 1) * n_p])
             {
                 *g += weight * 2.0 * (h.conj() * dh).re;
             }
         }
+        Ok(())
     }
-    for (o, out) in outputs.iter().enumerate() {
-        let sums = std::iter::once(&values[o]).chain(&gradients[o * n_p..(o + 1) * n_p]);
-        if !sums.into_iter().all(|v| v.is_finite()) {
-            return Err(Error::InvalidArgument {
-                name: "weights",
-                reason: format!(
-                    "output {}: the weighted sum overflows (weights or response too large)",
-                    out.name
-                ),
-            });
+
+    fn finish(
+        self,
+        outputs: &[SpectralOutput<'_>],
+        parameters: &[&str],
+    ) -> Result<Vec<SpectralGradient>> {
+        let n_p = self.n_p;
+        for (o, out) in outputs.iter().enumerate() {
+            let sums =
+                std::iter::once(&self.values[o]).chain(&self.gradients[o * n_p..(o + 1) * n_p]);
+            if !sums.into_iter().all(|v| v.is_finite()) {
+                return Err(Error::InvalidArgument {
+                    name: "weights",
+                    reason: format!(
+                        "output {}: the weighted sum overflows (weights or response too large)",
+                        out.name
+                    ),
+                });
+            }
         }
+        Ok(outputs
+            .iter()
+            .enumerate()
+            .map(|(o, _)| SpectralGradient {
+                value: self.values[o],
+                parameters: parameters.iter().map(|p| (*p).to_owned()).collect(),
+                gradient: self.gradients[o * n_p..(o + 1) * n_p].to_vec(),
+            })
+            .collect())
     }
-    Ok(outputs
-        .iter()
-        .enumerate()
-        .map(|(o, _)| SpectralGradient {
-            value: values[o],
-            parameters: parameters.iter().map(|p| (*p).to_owned()).collect(),
-            gradient: gradients[o * n_p..(o + 1) * n_p].to_vec(),
-        })
-        .collect())
 }
 
 fn check_output_weights(out: &SpectralOutput<'_>, nodes: &[SpectralNode]) -> Result<()> {
