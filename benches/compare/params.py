@@ -142,4 +142,4 @@ O7_MOUNT = (4, 5)  # cab - frame
 O7_SPEED = 15.0
 O7_BOUNDS = [(5.0e3, 2.0e5), (50.0, 1.0e4), (2.0e4, 1.0e6)]
 O7_TRAVEL_LIMIT = 0.005
-O7_RULE_LEVEL = 2  # the level lumped's SpectralRule::for_ride picks at the start
+O7_RULE_LEVEL = 1  # the level lumped's SpectralRule::for_ride picks at the start (200 nodes)

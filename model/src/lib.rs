@@ -43,5 +43,4 @@ pub use state_space::{
 pub mod __private {
     pub use crate::linalg::const_solve::dynamic;
     pub use crate::second_order::{finite_matrices, unknown_parameter};
-    pub use crate::sensitivity::{LowRankCounts, LowRankSpectral};
 }

@@ -370,8 +370,8 @@ pub struct LowRankCounts {
 }
 
 /// Spectral objectives and gradients of one model family on fixed nodes
-/// and outputs, by updates of per-node base solutions (see the [module
-/// documentation](self)). The first evaluation builds the bases; every
+/// and outputs, by updates of per-node base solutions (the mathematics is
+/// in the source's module comment). The first evaluation builds the bases; every
 /// later one on the same nodes, outputs and parameters updates them.
 #[derive(Debug, Clone, Default)]
 pub struct LowRankSpectral {
@@ -428,6 +428,7 @@ fn touched(d: &ModelDerivative, into: &mut [bool]) -> Option<()> {
 impl State {
     /// Whether `model` equals the first base point off the support and its
     /// output map is the same, and the derivatives touch the support only.
+    #[allow(clippy::float_cmp)] // exact: any change off the support is one
     fn applies(&self, model: &CheckedModel, derivatives: &[ModelDerivative]) -> bool {
         let n = self.k.nrows();
         if model.k.nrows() != n
@@ -493,8 +494,14 @@ impl LowRankSpectral {
         self.counts
     }
 
-    /// [`spectral_gradients`] of `model` (same arguments, same errors), by
-    /// updates of the bases when they apply.
+    /// [`spectral_gradients`] of `model`, by updates of the bases when they
+    /// apply (the first call, and a call on other outputs, parameters or a
+    /// different number of nodes, builds them).
+    ///
+    /// # Errors
+    ///
+    /// As [`spectral_gradients`]: the model's checks, an unknown output or
+    /// parameter, a bad node or weight, a singular `Z` or an overflow.
     pub fn evaluate<S: SecondOrderModel + ?Sized>(
         &mut self,
         model: &S,
@@ -771,7 +778,9 @@ impl Scratch {
             terms = terms.max(t);
             largest = largest.max(size(x));
         }
-        if !(cond * terms <= AMPLIFICATION_LIMIT * largest) {
+        // written so that a NaN fails the guard
+        let kept = cond * terms <= AMPLIFICATION_LIMIT * largest;
+        if !kept {
             return false;
         }
         for (o, y) in self.y.iter_mut().enumerate() {
@@ -783,7 +792,8 @@ impl Scratch {
                 v += lu;
                 t += size(lu);
             }
-            if !(cond * t <= AMPLIFICATION_LIMIT * size(v)) {
+            let kept = cond * t <= AMPLIFICATION_LIMIT * size(v);
+            if !kept {
                 return false;
             }
             *y = v;
