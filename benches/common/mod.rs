@@ -243,13 +243,14 @@ impl Default for MetricsAcc {
     }
 }
 
-/// A discrete system of the simulation sweep: `n` states, one input, one output.
+/// A discrete system of the simulation sweep: `n` states, one input and one
+/// output ([`sweep_system`]) or two of each ([`sweep_system_two`]).
 pub struct SweepSystem {
     /// State matrix, spectral radius below one.
     pub a: DMatrix<f64>,
-    /// Input column.
+    /// Input columns.
     pub b: DMatrix<f64>,
-    /// Output row.
+    /// Output rows.
     pub c: DMatrix<f64>,
 }
 
@@ -263,3 +264,27 @@ pub fn sweep_system(n: usize) -> SweepSystem {
     let c = DMatrix::from_fn(1, n, |_, _| rng.uniform());
     SweepSystem { a, b, c }
 }
+
+/// The system of the sweep at size `n` with two inputs and two outputs: the
+/// same `A` as [`sweep_system`], `B` (`n x 2`) and `C` (`2 x n`) uniform.
+/// The sweep steps its first input and records both outputs, the shape of
+/// the design loop's closed loops on the two-output models (`U5`, `U12`).
+pub fn sweep_system_two(n: usize) -> SweepSystem {
+    let SweepSystem { a, .. } = sweep_system(n);
+    let mut rng = Lcg::new(DARE_SEED + 2000 + n as u64);
+    let b = DMatrix::from_fn(n, 2, |_, _| rng.uniform());
+    let c = DMatrix::from_fn(2, n, |_, _| rng.uniform());
+    SweepSystem { a, b, c }
+}
+
+/// O7 (`models::Cab7`): road class C at this speed (m/s), one wheel.
+pub const O7_SPEED: f64 = 15.0;
+/// O7: bounds of the seat stiffness `ks` (N/m), seat damping `cs` (N s/m)
+/// and cab-mount stiffness `kcab` (N/m), varied in this order.
+pub const O7_BOUNDS: [(&str, f64, f64); 3] = [
+    ("ks", 5.0e3, 2.0e5),
+    ("cs", 50.0, 1.0e4),
+    ("kcab", 2.0e4, 1.0e6),
+];
+/// O7: the limit of the r.m.s. seat travel (m).
+pub const O7_TRAVEL_LIMIT: f64 = 0.005;
