@@ -1,7 +1,7 @@
 //! Dense linear algebra shared by the analyses, one concern a module:
 //! norms and a conditioned linear solve here; `balance` (power-of-two
 //! balancing), `complex_lu` (LU of a small complex matrix in a reused
-//! buffer), `eigen` (eigenvalues from the Hessenberg form),
+//! buffer), `banded_lu` (the same for a banded complex matrix), `eigen` (eigenvalues from the Hessenberg form),
 //! `compression` (rank-revealing one-sided Jacobi compressions), `expm`
 //! (the matrix exponential), `inverse` (in-place Gauss-Jordan inversion),
 //! `modal_transfer` and `transfer` (frequency responses in modal
@@ -19,6 +19,7 @@
 //! guarded here, once, so that callers need not repeat the guards.
 
 pub(crate) mod balance;
+pub(crate) mod banded_lu;
 pub(crate) mod complex_lu;
 pub(crate) mod compression;
 pub(crate) mod const_solve;
