@@ -84,6 +84,34 @@ impl Workspace {
     }
 }
 
+/// The system the transfer forms work on: `A` (`A - I` with `discrete`)
+/// and `B` divided by `scale`, a power of two, when the entries of `A` lie
+/// beyond `2^+-500` (ordinary systems keep every bit), then balanced;
+/// `(A, B, C, scale)`, with `C (sI - A)^-1 B` the transfer at `s / scale`.
+pub(crate) fn scaled_and_balanced(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    discrete: bool,
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, f64) {
+    let n = a.nrows();
+    let mut a = a.clone();
+    if discrete {
+        for i in 0..n {
+            a[(i, i)] -= 1.0;
+        }
+    }
+    let amax = a.amax();
+    let scale = if (2f64.powi(-500)..=2f64.powi(500)).contains(&amax) {
+        1.0
+    } else {
+        power_of_two_near(amax)
+    };
+    let (mut a, mut b, mut c) = (a / scale, b / scale, c.clone());
+    balance(&mut a, &mut b, &mut c);
+    (a, b, c, scale)
+}
+
 impl HessenbergForm {
     /// Balances and reduces the checked system `(A, B, C, D)`; `discrete`
     /// takes the form of `A - I`.
@@ -95,22 +123,7 @@ impl HessenbergForm {
         discrete: bool,
     ) -> Self {
         let n = a.nrows();
-        let shifted;
-        let a = if discrete {
-            shifted = a - DMatrix::<f64>::identity(n, n);
-            &shifted
-        } else {
-            a
-        };
-        let amax = a.amax();
-        // scaled only far from one, so that ordinary systems keep every bit
-        let scale = if (2f64.powi(-500)..=2f64.powi(500)).contains(&amax) {
-            1.0
-        } else {
-            power_of_two_near(amax)
-        };
-        let (mut a, mut b, mut c) = (a / scale, b / scale, c.clone());
-        balance(&mut a, &mut b, &mut c);
+        let (a, b, c, scale) = scaled_and_balanced(a, b, c, discrete);
         let (h, b, c) = if n == 0 {
             (a, b, c)
         } else {

@@ -22,7 +22,8 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::{balance, power_of_two_near, real_schur};
+use super::hessenberg_transfer::scaled_and_balanced;
+use super::real_schur;
 
 type C64 = Complex<f64>;
 
@@ -69,20 +70,7 @@ impl ModalForm {
         if n == 0 {
             return None;
         }
-        let mut a = a.clone();
-        if discrete {
-            for i in 0..n {
-                a[(i, i)] -= 1.0;
-            }
-        }
-        let amax = a.amax();
-        let scale = if (2f64.powi(-500)..=2f64.powi(500)).contains(&amax) {
-            1.0
-        } else {
-            power_of_two_near(amax)
-        };
-        let (mut a, mut b, mut c) = (a / scale, b / scale, c.clone());
-        balance(&mut a, &mut b, &mut c);
+        let (a, b, c, scale) = scaled_and_balanced(a, b, c, discrete);
         let (q, t) = real_schur(a).ok()?;
         let (q, t) = complex_schur(q, t);
         let x = triangular_eigenvectors(&t)?;
