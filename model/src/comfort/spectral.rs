@@ -401,85 +401,163 @@ impl<'a> Integrand<'a> {
     /// has the aliased road PSD and no power above `fs / 2`.
     fn spectrum(&self, f_hz: &[f64], coherent: bool, strict: bool) -> Result<Vec<f64>> {
         let mut work = self.form.workspace();
-        let m = self.channel.system.n_inputs();
-        let mut psd = Vec::with_capacity(f_hz.len());
+        let mut psd = vec![0.0; f_hz.len()];
+        // per node: its PSD's error bound times f (the integrand in ln f),
+        // for values the modal form could not vouch for to 1e-10
+        let mut pending: Vec<(usize, f64)> = Vec::new();
         let mut singular = Vec::new();
         for (k, &f) in f_hz.iter().enumerate() {
             let w = omega_of_hz(f);
             let road_amplitude = match self.sampled {
-                Some(s) if f > s.fs / 2.0 => {
-                    psd.push(0.0);
-                    continue;
-                }
+                Some(s) if f > s.fs / 2.0 => continue,
                 Some(s) => s.amplitude(f),
                 None => self.road.temporal_amplitude(f)?,
             };
-            let s = match self.channel.system.ts {
-                Some(ts) => z_minus_one(w * ts),
-                None => Complex::new(0.0, w),
-            };
-            let Some(h) = self.form.transfer_into(s, &mut work) else {
-                singular.push(k);
-                psd.push(0.0);
+            let s = self.point(w);
+            if let Some(modal) = self.form.modal()
+                && let Some((h, floor)) = self.form.modal_into(s, &mut work)
+            {
+                let bound = |j: usize| modal.entry_bound(floor, 0, j);
+                let (value, error) = self.node(f, w, road_amplitude, h, coherent, &bound);
+                psd[k] = value;
+                if !modal.within_tolerance(h, floor) {
+                    pending.push((k, error * f));
+                }
                 continue;
+            }
+            match self.form.hessenberg_into(s, &mut work) {
+                Some(h) => psd[k] = self.node(f, w, road_amplitude, h, coherent, &|_| 0.0).0,
+                None => singular.push(k),
+            }
+        }
+        // A node the modal form could not vouch for goes to the Hessenberg
+        // form unless its error is below 1e-15 of the batch's largest
+        // integrand: summed over every node (each panel's weights total at
+        // most its width, the band at most 32 in ln f) such errors stay
+        // below 3e-14 of the peak, and the peak of a resonance of damping
+        // ratio 0.001 is below 640 times its integral, so they are below
+        // 2e-11 of the variance, against the quadrature's own 1e-9.
+        let peak = psd.iter().zip(f_hz).fold(0.0_f64, |m, (g, f)| m.max(g * f));
+        for (k, error) in pending {
+            if error <= 1e-15 * peak {
+                continue;
+            }
+            let f = f_hz[k];
+            let w = omega_of_hz(f);
+            let road_amplitude = match self.sampled {
+                Some(s) => s.amplitude(f),
+                None => self.road.temporal_amplitude(f)?,
             };
-            debug_assert_eq!(h.len(), m);
-            let terms =
-                self.road
-                    .wheels()
-                    .iter()
-                    .zip(&self.channel.wheels)
-                    .map(|(wheel, columns)| {
-                        let d = columns
-                            .displacement
-                            .map_or(Complex::new(0.0, 0.0), |c| h[c]);
-                        let r = columns.rate.map_or(Complex::new(0.0, 0.0), |c| h[c]);
-                        let delay = self.road.delay(wheel);
-                        let term = d + Complex::new(0.0, w) * r;
-                        // the leading wheel needs no phase (and no sin, cos)
-                        if delay == 0.0 {
-                            term
-                        } else {
-                            term * Complex::from_polar(1.0, -w * delay)
-                        }
-                    });
-            // moduli without libm's hypot, which was a tenth of the integral
-            let response = if coherent {
-                let z = terms.sum::<Complex<f64>>();
-                modulus(z.re, z.im)
-            } else {
-                terms.fold(0.0_f64, |r, t| modulus(r, modulus(t.re, t.im)))
-            };
-            let weight = self.weighting.map_or(1.0, |wt| {
-                let z = wt.response(f);
-                modulus(z.re, z.im)
+            match self.form.hessenberg_into(self.point(w), &mut work) {
+                Some(h) => psd[k] = self.node(f, w, road_amplitude, h, coherent, &|_| 0.0).0,
+                None => singular.push(k),
+            }
+        }
+        if !singular.is_empty() {
+            // as the frequency response reports them: every singular frequency
+            singular.sort_unstable();
+            let omega: Vec<f64> = singular.iter().map(|&k| omega_of_hz(f_hz[k])).collect();
+            return Err(Error::SingularFrequencies {
+                what: "sI - A",
+                regular: f_hz.len() - singular.len(),
+                indices: singular,
+                omega,
             });
-            let amplitude = response * weight * road_amplitude;
-            let value = amplitude * amplitude;
+        }
+        for (&value, &f) in psd.iter().zip(f_hz) {
             let how = if !value.is_finite() {
                 "overflows"
-            } else if strict && value == 0.0 && response > 0.0 {
+            } else if strict && value == 0.0 && !self.silent(f) {
                 // |W| and G are positive at f > 0: a zero is underflow
                 "underflows"
             } else {
-                psd.push(value);
                 continue;
             };
             return Err(Error::Unsupported {
                 reason: format!("the output PSD at f = {f:e} Hz {how} f64"),
             });
         }
-        if singular.is_empty() {
-            return Ok(psd);
+        Ok(psd)
+    }
+
+    /// `s = jω`, or `z - 1` for a discrete channel.
+    fn point(&self, w: f64) -> Complex<f64> {
+        match self.channel.system.ts {
+            Some(ts) => z_minus_one(w * ts),
+            None => Complex::new(0.0, w),
         }
-        // as the frequency response reports them: every singular frequency
-        let omega: Vec<f64> = singular.iter().map(|&k| omega_of_hz(f_hz[k])).collect();
-        Err(Error::SingularFrequencies {
-            what: "sI - A",
-            regular: f_hz.len() - singular.len(),
-            indices: singular,
-            omega,
-        })
+    }
+
+    /// Whether the PSD at `f` is zero by construction: above a discrete
+    /// channel's Nyquist frequency, or where the response itself is zero.
+    fn silent(&self, f: f64) -> bool {
+        self.sampled.is_some_and(|s| f > s.fs / 2.0) || {
+            let mut work = self.form.workspace();
+            let w = omega_of_hz(f);
+            self.form
+                .hessenberg_into(self.point(w), &mut work)
+                .is_some_and(|h| self.response(w, h, true) == 0.0)
+        }
+    }
+
+    /// The modulus of the wheels' combined response `Σ_i H_i e^{-jωτ_i}`
+    /// (`coherent`) or the root of `Σ_i |H_i|²`, from the channel's row `h`.
+    fn response(&self, w: f64, h: &[Complex<f64>], coherent: bool) -> f64 {
+        let terms = self
+            .road
+            .wheels()
+            .iter()
+            .zip(&self.channel.wheels)
+            .map(|(wheel, columns)| {
+                let d = columns
+                    .displacement
+                    .map_or(Complex::new(0.0, 0.0), |c| h[c]);
+                let r = columns.rate.map_or(Complex::new(0.0, 0.0), |c| h[c]);
+                let delay = self.road.delay(wheel);
+                let term = d + Complex::new(0.0, w) * r;
+                // the leading wheel needs no phase (and no sin, cos)
+                if delay == 0.0 {
+                    term
+                } else {
+                    term * Complex::from_polar(1.0, -w * delay)
+                }
+            });
+        // moduli without libm's hypot, which was a tenth of the integral
+        if coherent {
+            let z = terms.sum::<Complex<f64>>();
+            modulus(z.re, z.im)
+        } else {
+            terms.fold(0.0_f64, |r, t| modulus(r, modulus(t.re, t.im)))
+        }
+    }
+
+    /// The PSD at one node from the channel's row `h`, and a bound on its
+    /// error from the bounds `bound(j)` of the entries of `h`.
+    fn node(
+        &self,
+        f: f64,
+        w: f64,
+        road_amplitude: f64,
+        h: &[Complex<f64>],
+        coherent: bool,
+        bound: &dyn Fn(usize) -> f64,
+    ) -> (f64, f64) {
+        let response = self.response(w, h, coherent);
+        let response_error: f64 = self
+            .channel
+            .wheels
+            .iter()
+            .map(|c| c.displacement.map_or(0.0, bound) + w * c.rate.map_or(0.0, bound))
+            .sum();
+        let weight = self.weighting.map_or(1.0, |wt| {
+            let z = wt.response(f);
+            modulus(z.re, z.im)
+        });
+        let (amplitude, error) = (
+            response * weight * road_amplitude,
+            response_error * weight * road_amplitude,
+        );
+        (amplitude * amplitude, error * (2.0 * amplitude + error))
     }
 }
 
@@ -802,4 +880,80 @@ pub fn ride_psd<S: RideSystem + ?Sized>(
         });
     }
     Integrand::new(system, road, output, weighting)?.spectrum(f_hz, true, true)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector};
+
+    use super::*;
+    use crate::road::Iso8608;
+    use crate::{OutputMap, SecondOrderSystem};
+
+    /// A 4-mass chain from 30 kg to 3 t on the road, the top mass's
+    /// acceleration: its response cancels far above the modes.
+    fn chain() -> SecondOrderSystem {
+        let masses = [30.0, 300.0, 1000.0, 3000.0];
+        let k = [6e4, 2e5, 1e6, 8e6];
+        let c = [800.0, 2e3, 8e3, 2e4];
+        let n = masses.len();
+        let (mut kk, mut cc) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        for i in 0..n {
+            kk[(i, i)] += k[i];
+            cc[(i, i)] += c[i];
+            if i + 1 < n {
+                for (mat, v) in [(&mut kk, k[i]), (&mut cc, c[i])] {
+                    mat[(i + 1, i + 1)] += v;
+                    mat[(i, i + 1)] -= v;
+                    mat[(i + 1, i)] -= v;
+                }
+            }
+        }
+        let (mut kw, mut cw) = (DMatrix::zeros(n, 1), DMatrix::zeros(n, 1));
+        kw[(n - 1, 0)] = -k[n - 1];
+        cw[(n - 1, 0)] = -c[n - 1];
+        let mut acc = OutputMap::zeros(1, n, 1, 0);
+        acc.a[(0, 0)] = 1.0;
+        SecondOrderSystem::new(
+            DMatrix::from_diagonal(&DVector::from_row_slice(&masses)),
+            cc,
+            kk,
+        )
+        .unwrap()
+        .with_displacement_inputs(["road"], kw, cw)
+        .unwrap()
+        .with_outputs(["acc"], acc)
+        .unwrap()
+    }
+
+    #[test]
+    fn modal_nodes_left_unrefined_do_not_move_the_integral() {
+        let system = chain();
+        let road = RoadInput::iso8608(Iso8608::C, 20.0).wheel_at("road", 0.0);
+        let integrand = Integrand::new(&system, &road, "acc", Some(Weighting::Wk)).unwrap();
+        let modal = integrand.form.modal().expect("a modal form");
+        let f: Vec<f64> = (0..2000)
+            .map(|k| 1e-3 * 10f64.powf(k as f64 / 285.0))
+            .collect();
+        let got = integrand.spectrum(&f, true, false).unwrap();
+        let mut work = integrand.form.workspace();
+        let (mut total, mut difference, mut refused) = (0.0, 0.0, 0);
+        for (k, &fk) in f.iter().enumerate() {
+            let w = omega_of_hz(fk);
+            let amplitude = road.temporal_amplitude(fk).unwrap();
+            if let Some((h, floor)) = integrand.form.modal_into(integrand.point(w), &mut work) {
+                refused += usize::from(!modal.within_tolerance(h, floor));
+            }
+            let h = integrand
+                .form
+                .hessenberg_into(integrand.point(w), &mut work)
+                .unwrap();
+            let want = integrand.node(fk, w, amplitude, h, true, &|_| 0.0).0;
+            total += want * fk;
+            difference += (got[k] - want).abs() * fk;
+        }
+        // the cancelling tail is there, and what is kept of it is negligible
+        assert!(refused > 200, "{refused}");
+        assert!(difference <= 1e-13 * total, "{difference:e} of {total:e}");
+    }
 }

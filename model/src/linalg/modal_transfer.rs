@@ -145,6 +145,26 @@ impl ModalForm {
     /// at a pole): then the value is left to the Hessenberg form. For a
     /// discrete system `s` is `z - 1`.
     pub(crate) fn transfer(&self, s: C64, out: &mut [C64]) -> bool {
+        match self.transfer_with_bound(s, out) {
+            Some(floor) => self.within_tolerance(out, floor),
+            None => false,
+        }
+    }
+
+    /// Whether the bound `floor |c_i| |b_j|` of every entry of `out` is
+    /// below [`TOLERANCE`] of it.
+    pub(crate) fn within_tolerance(&self, out: &[C64], floor: f64) -> bool {
+        out.iter().zip(&self.sizes).all(|(o, &size)| {
+            let error = floor * size;
+            error == 0.0 || error <= TOLERANCE * o.re.abs().max(o.im.abs())
+        })
+    }
+
+    /// The response at `s` into `out` without judging it, and the factor
+    /// `f` of its error bound: entry `(i, j)` is within `f |c_i| |b_j|`
+    /// ([`entry_bound`](Self::entry_bound)); `None` at a pole or when a
+    /// value is not finite.
+    pub(crate) fn transfer_with_bound(&self, s: C64, out: &mut [C64]) -> Option<f64> {
         let (n, pm) = (self.n, self.p * self.m);
         let s = s / self.scale;
         out.fill(C64::new(0.0, 0.0));
@@ -155,7 +175,7 @@ impl ModalForm {
             let e = C64::new(s.re - l, s.im);
             let size = e.re.abs().max(e.im.abs());
             if size == 0.0 {
-                return false;
+                return None;
             }
             let inverse = e.inv();
             bound += cond / size;
@@ -168,7 +188,7 @@ impl ModalForm {
             let (e1, e2) = (s - l, s - l.conj());
             let (m1, m2) = (e1.re.abs().max(e1.im.abs()), e2.re.abs().max(e2.im.abs()));
             if m1 == 0.0 || m2 == 0.0 {
-                return false;
+                return None;
             }
             bound += cond * (m1 + m2) / (m1 * m2);
             let inverse = (e1 * e2).inv();
@@ -182,23 +202,21 @@ impl ModalForm {
         // 30-mass chain, the driving point's modal values are within 3e-11
         // of the Hessenberg form's where this estimate allows 1e-10
         let floor = 2.0 * (n as f64).sqrt() * f64::EPSILON * bound;
-        for ((o, &size), &d) in out
-            .iter_mut()
-            .zip(&self.sizes)
-            .zip(self.d.transpose().iter())
-        {
-            let error = floor * size;
-            let value = *o + d;
-            if !(value.re.is_finite() && value.im.is_finite()) {
-                return false;
+        for (o, &d) in out.iter_mut().zip(self.d.transpose().iter()) {
+            *o += d;
+            if !(o.re.is_finite() && o.im.is_finite()) {
+                return None;
             }
-            let magnitude = value.re.abs().max(value.im.abs());
-            if error > TOLERANCE * magnitude && error > 0.0 {
-                return false;
-            }
-            *o = value;
         }
-        true
+        Some(floor)
+    }
+}
+
+impl ModalForm {
+    /// The error bound of entry `(i, j)` for the factor `floor` of
+    /// [`transfer_with_bound`](Self::transfer_with_bound).
+    pub(crate) fn entry_bound(&self, floor: f64, i: usize, j: usize) -> f64 {
+        floor * self.sizes[i * self.m + j]
     }
 }
 

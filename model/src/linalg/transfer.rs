@@ -71,6 +71,33 @@ impl TransferForm {
         Some(DMatrix::from_fn(p, m, |i, j| out[i * m + j]))
     }
 
+    /// The modal form, when it was built.
+    pub(crate) fn modal(&self) -> Option<&ModalForm> {
+        self.modal.as_ref()
+    }
+
+    /// The response on the Hessenberg form alone, into the workspace.
+    pub(crate) fn hessenberg_into<'w>(
+        &self,
+        s: Complex<f64>,
+        work: &'w mut TransferWork,
+    ) -> Option<&'w [Complex<f64>]> {
+        self.hessenberg
+            .transfer_into(s, &mut work.hessenberg, &mut work.out)
+            .then_some(&work.out[..])
+    }
+
+    /// The modal response with its bound factor (see
+    /// [`ModalForm::transfer_with_bound`]), into the workspace.
+    pub(crate) fn modal_into<'w>(
+        &self,
+        s: Complex<f64>,
+        work: &'w mut TransferWork,
+    ) -> Option<(&'w [Complex<f64>], f64)> {
+        let floor = self.modal.as_ref()?.transfer_with_bound(s, &mut work.out)?;
+        Some((&work.out[..], floor))
+    }
+
     /// [`transfer`](Self::transfer) without allocating: the response
     /// row-major (`p x m`) in the workspace.
     pub(crate) fn transfer_into<'w>(
