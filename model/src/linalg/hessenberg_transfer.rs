@@ -84,16 +84,24 @@ impl Workspace {
     }
 }
 
-/// The system the transfer forms work on: `A` (`A - I` with `discrete`)
-/// and `B` divided by `scale`, a power of two, when the entries of `A` lie
-/// beyond `2^+-500` (ordinary systems keep every bit), then balanced;
-/// `(A, B, C, scale)`, with `C (sI - A)^-1 B` the transfer at `s / scale`.
+/// The system the transfer forms work on (see [`scaled_and_balanced`]):
+/// `C (sI - A)^-1 B` here is the transfer at `s / scale`.
+pub(crate) struct Scaled {
+    pub(crate) a: DMatrix<f64>,
+    pub(crate) b: DMatrix<f64>,
+    pub(crate) c: DMatrix<f64>,
+    pub(crate) scale: f64,
+}
+
+/// `A` (`A - I` with `discrete`) and `B` divided by `scale`, a power of
+/// two, when the entries of `A` lie beyond `2^+-500` (ordinary systems
+/// keep every bit), then balanced: formed once for both transfer forms.
 pub(crate) fn scaled_and_balanced(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     c: &DMatrix<f64>,
     discrete: bool,
-) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, f64) {
+) -> Scaled {
     let n = a.nrows();
     let mut a = a.clone();
     if discrete {
@@ -109,7 +117,7 @@ pub(crate) fn scaled_and_balanced(
     };
     let (mut a, mut b, mut c) = (a / scale, b / scale, c.clone());
     balance(&mut a, &mut b, &mut c);
-    (a, b, c, scale)
+    Scaled { a, b, c, scale }
 }
 
 impl HessenbergForm {
@@ -122,8 +130,13 @@ impl HessenbergForm {
         d: &DMatrix<f64>,
         discrete: bool,
     ) -> Self {
+        Self::from_scaled(scaled_and_balanced(a, b, c, discrete), d)
+    }
+
+    /// Reduces a system already scaled and balanced.
+    pub(crate) fn from_scaled(scaled: Scaled, d: &DMatrix<f64>) -> Self {
+        let Scaled { a, b, c, scale } = scaled;
         let n = a.nrows();
-        let (a, b, c, scale) = scaled_and_balanced(a, b, c, discrete);
         let (h, b, c) = if n == 0 {
             (a, b, c)
         } else {

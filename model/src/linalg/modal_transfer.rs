@@ -22,7 +22,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::hessenberg_transfer::scaled_and_balanced;
+use super::hessenberg_transfer::Scaled;
 use super::real_schur;
 
 type C64 = Complex<f64>;
@@ -51,27 +51,23 @@ pub(crate) struct ModalForm {
     /// `|c_i| |b_j|` (Euclidean norms of the rows of `C` and the columns of
     /// `B`, after balancing), row-major `p x m`.
     sizes: Vec<f64>,
-    d: DMatrix<f64>,
+    /// `D`, row-major.
+    d: Vec<f64>,
     scale: f64,
 }
 
 impl ModalForm {
-    /// The modal form of `(A, B, C, D)` (of `A - I` with `discrete`), or
-    /// `None` when `A` has poles too close to each other or too
-    /// ill-conditioned for the residue form to be accurate anywhere.
-    pub(crate) fn new(
-        a: &DMatrix<f64>,
-        b: &DMatrix<f64>,
-        c: &DMatrix<f64>,
-        d: &DMatrix<f64>,
-        discrete: bool,
-    ) -> Option<Self> {
-        let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
+    /// The modal form of a system scaled and balanced by
+    /// [`scaled_and_balanced`](super::hessenberg_transfer::scaled_and_balanced) (of `A - I` for a discrete one), or `None`
+    /// when `A` has poles too close to each other or too ill-conditioned
+    /// for the residue form to be accurate anywhere.
+    pub(crate) fn from_scaled(scaled: &Scaled, d: &DMatrix<f64>) -> Option<Self> {
+        let Scaled { a, b, c, scale } = scaled;
+        let (n, m, p, scale) = (a.nrows(), b.ncols(), c.nrows(), *scale);
         if n == 0 {
             return None;
         }
-        let (a, b, c, scale) = scaled_and_balanced(a, b, c, discrete);
-        let (q, t) = real_schur(a).ok()?;
+        let (q, t) = real_schur(a.clone()).ok()?;
         let (q, t) = complex_schur(q, t);
         let x = triangular_eigenvectors(&t)?;
         let y = unit_upper_inverse(&x)?;
@@ -135,7 +131,7 @@ impl ModalForm {
             real,
             pairs,
             sizes,
-            d: d.clone(),
+            d: d.transpose().as_slice().to_vec(),
             scale,
         })
     }
@@ -202,7 +198,7 @@ impl ModalForm {
         // 30-mass chain, the driving point's modal values are within 3e-11
         // of the Hessenberg form's where this estimate allows 1e-10
         let floor = 2.0 * (n as f64).sqrt() * f64::EPSILON * bound;
-        for (o, &d) in out.iter_mut().zip(self.d.transpose().iter()) {
+        for (o, &d) in out.iter_mut().zip(&self.d) {
             *o += d;
             if !(o.re.is_finite() && o.im.is_finite()) {
                 return None;
@@ -332,7 +328,7 @@ fn unit_upper_inverse(x: &DMatrix<C64>) -> Option<DMatrix<C64>> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::hessenberg_transfer::HessenbergForm;
+    use super::super::hessenberg_transfer::{HessenbergForm, scaled_and_balanced};
     use super::*;
 
     fn random_stable(n: usize, m: usize, p: usize, seed: u64) -> [DMatrix<f64>; 4] {
@@ -351,7 +347,8 @@ mod tests {
 
     fn agree(sys: &[DMatrix<f64>; 4], discrete: bool, omega: &[f64]) -> usize {
         let [a, b, c, d] = sys;
-        let modal = ModalForm::new(a, b, c, d, discrete).expect("a modal form");
+        let modal = ModalForm::from_scaled(&scaled_and_balanced(a, b, c, discrete), d)
+            .expect("a modal form");
         let hess = HessenbergForm::new(a, b, c, d, discrete);
         let mut work = hess.workspace();
         let mut out = vec![C64::new(0.0, 0.0); b.ncols() * c.nrows()];
@@ -442,7 +439,7 @@ mod tests {
             DMatrix::identity(1, 2),
             DMatrix::zeros(1, 1),
         );
-        assert!(ModalForm::new(&a, &b, &c, &d, false).is_none());
+        assert!(ModalForm::from_scaled(&scaled_and_balanced(&a, &b, &c, false), &d).is_none());
     }
 
     #[test]
@@ -458,7 +455,11 @@ mod tests {
         let (mut b, mut c) = (DMatrix::zeros(4, 1), DMatrix::zeros(1, 4));
         b[(3, 0)] = 1.0;
         c[(0, 0)] = 1.0;
-        let modal = ModalForm::new(&a, &b, &c, &DMatrix::zeros(1, 1), false).unwrap();
+        let modal = ModalForm::from_scaled(
+            &scaled_and_balanced(&a, &b, &c, false),
+            &DMatrix::zeros(1, 1),
+        )
+        .unwrap();
         let mut out = [C64::new(0.0, 0.0)];
         assert!(modal.transfer(C64::new(0.0, 1.0), &mut out));
         assert!(!modal.transfer(C64::new(0.0, 1e6), &mut out));

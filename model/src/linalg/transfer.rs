@@ -4,7 +4,7 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use super::hessenberg_transfer::{HessenbergForm, Workspace};
+use super::hessenberg_transfer::{HessenbergForm, Workspace, scaled_and_balanced};
 use super::modal_transfer::ModalForm;
 
 /// The forms of one checked system.
@@ -40,13 +40,14 @@ impl TransferForm {
         let modal = n * (10.0 + 6.0 * m * p);
         let extra = 12.0 * n * n * n;
         let worth = frequencies as f64 * (hessenberg - modal) > 2.0 * extra;
+        let scaled = scaled_and_balanced(a, b, c, discrete);
         Self {
-            hessenberg: HessenbergForm::new(a, b, c, d, discrete),
             modal: if worth {
-                ModalForm::new(a, b, c, d, discrete)
+                ModalForm::from_scaled(&scaled, d)
             } else {
                 None
             },
+            hessenberg: HessenbergForm::from_scaled(scaled, d),
             shape: (c.nrows(), b.ncols()),
         }
     }
