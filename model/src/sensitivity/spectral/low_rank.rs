@@ -487,6 +487,23 @@ struct Call<'a> {
     n_p: usize,
 }
 
+/// The rows of `outputs` in the model's output map, after checking each
+/// output's weights against the nodes.
+fn output_rows(
+    checked: &CheckedModel,
+    outputs: &[SpectralOutput<'_>],
+    nodes: &[SpectralNode],
+) -> Result<Vec<usize>> {
+    let rows = outputs
+        .iter()
+        .map(|o| position("output", &checked.output_names, o.name))
+        .collect::<Result<Vec<_>>>()?;
+    for o in outputs {
+        check_output_weights(o, nodes)?;
+    }
+    Ok(rows)
+}
+
 impl LowRankSpectral {
     /// No bases yet: the first [`evaluate`](Self::evaluate) builds them.
     pub fn new() -> Self {
@@ -536,13 +553,7 @@ impl LowRankSpectral {
             self.counts.plain += 1;
             return spectral_gradients(model, outputs, nodes, parameters);
         }
-        let rows = outputs
-            .iter()
-            .map(|o| position("output", &checked.output_names, o.name))
-            .collect::<Result<Vec<_>>>()?;
-        for o in outputs {
-            check_output_weights(o, nodes)?;
-        }
+        let rows = output_rows(&checked, outputs, nodes)?;
         let call = Call {
             outputs,
             nodes,
@@ -579,13 +590,7 @@ impl LowRankSpectral {
         if !maps_fixed || s == 0 || s > MAX_SUPPORT || 3 * s * s * s > n * n * n {
             return spectral_gradients(model, outputs, nodes, parameters);
         }
-        let rows = outputs
-            .iter()
-            .map(|o| position("output", &checked.output_names, o.name))
-            .collect::<Result<Vec<_>>>()?;
-        for o in outputs {
-            check_output_weights(o, nodes)?;
-        }
+        let rows = output_rows(&checked, outputs, nodes)?;
         let n_inputs = checked.kw.ncols() + checked.fu.ncols();
         let flat = Flat::new(&checked, &rows);
         let mut fresh = Fresh::new(n, s);
