@@ -523,6 +523,34 @@ impl LowRankSpectral {
     ///
     /// As [`spectral_gradients`]: the model's checks, an unknown output or
     /// parameter, a bad node or weight, a singular `Z` or an overflow.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use lumped_model::SecondOrderModel;
+    /// use lumped_model::design::doc_support::Body;
+    /// use lumped_model::sensitivity::{LowRankSpectral, SpectralNode, SpectralOutput, spectral_gradients};
+    /// use nalgebra::{Complex, DVector};
+    ///
+    /// let nodes: Vec<SpectralNode> = (1..=20)
+    ///     .map(|k| SpectralNode {
+    ///         omega: k as f64,
+    ///         weight: 1.0,
+    ///         inputs: DVector::from_element(1, Complex::new(1.0, 0.0)),
+    ///     })
+    ///     .collect();
+    /// let outputs = [SpectralOutput { name: "acc", weights: None }];
+    /// let mut updates = LowRankSpectral::new();
+    /// for k in [20_000.0, 25_000.0, 30_000.0] {
+    ///     let body = Body { k, ..Body::default() };
+    ///     let fast = updates.evaluate(&body, &outputs, &nodes, &["k", "c"])?;
+    ///     let plain = spectral_gradients(&body, &outputs, &nodes, &["k", "c"])?;
+    ///     assert!((fast[0].value() / plain[0].value() - 1.0).abs() < 1e-12);
+    /// }
+    /// // one coordinate, all of it varied: no update pays, every call is plain
+    /// assert_eq!(updates.counts().plain, 3);
+    /// # Ok::<(), lumped_model::Error>(())
+    /// ```
     pub fn evaluate<S: SecondOrderModel + ?Sized>(
         &mut self,
         model: &S,
